@@ -1,0 +1,130 @@
+# Qoptr build. `make` (float build), `make test` (float and double builds), `make run`,
+# `make bench`, `make tables` (needs xfoil), `make firmware` (needs arm-none-eabi-gcc).
+CC      ?= cc
+REAL    ?= float
+BUILD   ?= build
+OPT     ?= -O2
+WARN    := -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Werror
+# snprintf truncation is intended (bounded buffers) in host tools; the core has no snprintf.
+WARN    += -Wno-format-truncation
+CFLAGS  := -std=c11 $(OPT) -g $(WARN) -Icore/include -Itables/generated -Ihost_sim -Itables/gen \
+           -Ihal -MMD -MP
+ifeq ($(REAL),double)
+CFLAGS  += -DQP_REAL_DOUBLE
+endif
+LDLIBS  := -lm
+
+CORE_SRC  := $(wildcard core/src/*.c)
+TABLE_SRC := $(wildcard tables/generated/*.c)
+HOST_SRC  := $(filter-out host_sim/main.c,$(wildcard host_sim/*.c))
+LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(TABLE_SRC))
+HOST_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
+TG_OBJ    := $(BUILD)/obj/tables/gen/tg_lib.o $(BUILD)/obj/host_sim/c81.o
+TESTS_C   := $(wildcard tests/*/test_*.c)
+TEST_BIN  := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TESTS_C))
+
+.PHONY: all tools test test-variant run bench tables tables-c tables-check clean table-sizes
+all: $(BUILD)/libqoptr.a $(BUILD)/qoptr
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(EXTRA_$(firstword $(subst /, ,$<))) -c $< -o $@
+
+# Host-side code computes in double on purpose: float-to-double promotion is not a defect there
+# (the core keeps -Wdouble-promotion). Narrowing is still caught by -Wconversion.
+EXTRA_host_sim := -Wno-double-promotion
+EXTRA_tables   := -Wno-double-promotion
+EXTRA_tests    := -Wno-double-promotion
+
+$(BUILD)/libqoptr.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/qoptr: $(BUILD)/obj/host_sim/main.o $(HOST_OBJ) $(BUILD)/obj/tables/gen/tg_lib.o $(BUILD)/libqoptr.a
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+
+tools: $(BUILD)/tools/qp_tablegen
+$(BUILD)/tools/qp_tablegen: $(BUILD)/obj/tables/gen/qp_tablegen.o $(TG_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+
+# Every test links the core library, the host harness objects and the generator library, so
+# any one test file builds alone: make build/tests/core/test_airfoil && build/tests/core/test_airfoil
+$(BUILD)/tests/%: tests/%.c $(HOST_OBJ) $(BUILD)/obj/tables/gen/tg_lib.o $(BUILD)/libqoptr.a tests/qp_test.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(EXTRA_tests) -Itests -o $@ $< $(HOST_OBJ) $(BUILD)/obj/tables/gen/tg_lib.o $(BUILD)/libqoptr.a $(LDLIBS)
+
+# One variant: build and run every test binary, append per-binary counts to $(BUILD)/results.
+test-variant: $(TEST_BIN) $(BUILD)/qoptr
+	@rm -f $(BUILD)/results
+	@for t in $(TEST_BIN); do \
+	  echo "== $$t ($(REAL))"; \
+	  QP_QOPTR=$(BUILD)/qoptr $$t > $(BUILD)/last.log 2>&1; rc=$$?; \
+	  grep -v "^ok " $(BUILD)/last.log | grep -v "passed, .* failed$$" || true; \
+	  line=$$(tail -n 1 $(BUILD)/last.log); \
+	  case "$$line" in *" passed, "*" failed"*) echo "$$line" >> $(BUILD)/results ;; \
+	    *) echo "0 passed, 1 failed" >> $(BUILD)/results; echo "   (no result line, exit $$rc)";; esac; \
+	  if [ $$rc -ne 0 ] && ! grep -q "[1-9][0-9]* failed" $(BUILD)/last.log; then \
+	    echo "0 passed, 1 failed" >> $(BUILD)/results; echo "   (exit status $$rc)"; fi; \
+	done
+
+test:
+	@$(MAKE) --no-print-directory BUILD=build REAL=float test-variant
+	@$(MAKE) --no-print-directory BUILD=build/double REAL=double test-variant
+	@cat build/results build/double/results | awk '{p+=$$1; f+=$$3} END {printf "%d passed, %d failed\n", p, f; exit (f > 0)}'
+
+run: $(BUILD)/qoptr
+	@echo "== NACA 0012 at Re 200,000 (table summary)"
+	$(BUILD)/qoptr polar --airfoil naca0012 --re 200000 --summary
+	@echo "== NACA 0012 at Re 1,000,000"
+	$(BUILD)/qoptr polar --airfoil naca0012 --re 1000000 --summary
+	$(BUILD)/qoptr polar --airfoil naca0012 --re 200000 --summary --plot $(BUILD)/naca0012_polar.svg
+	@echo "(plot written to $(BUILD)/naca0012_polar.svg)"
+
+# Wall-clock figures, then deterministic instruction counts of single calls (callgrind).
+bench: $(BUILD)/tests/bench/bench_core
+	@$(BUILD)/tests/bench/bench_core
+	@if command -v valgrind >/dev/null; then \
+	  echo "instruction counts (valgrind callgrind, inclusive, one call):"; \
+	  for t in lookup1000:bench_target_lookup1000 solve-cold:bench_target_solve trim-cold:bench_target_trim \
+	           trim-warm:bench_target_trim; do \
+	    mode=$${t%%:*}; fn=$${t##*:}; \
+	    ir=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=$$fn \
+	          $(BUILD)/tests/bench/bench_core --once $$mode 2>&1 | awk '/Collected/ {print $$NF}'); \
+	    printf "  %-12s %12s instructions\n" $$mode $$ir; done; \
+	  echo "  (trim-warm counts only the trim; lookup1000 is 1000 lookups)"; \
+	else echo "valgrind not installed: no instruction counts (apt-get install valgrind)"; fi
+
+$(BUILD)/tests/bench/bench_core: tests/bench/bench_core.c $(HOST_OBJ) $(BUILD)/libqoptr.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(EXTRA_tests) -Itests -o $@ $< $(HOST_OBJ) $(BUILD)/obj/tables/gen/tg_lib.o $(BUILD)/libqoptr.a $(LDLIBS)
+
+# Regenerate raw polars with XFOIL (minutes), then the C tables.
+tables: tools
+	tables/xfoil_polars.sh
+	$(MAKE) tables-c
+
+tables-c: tools
+	$(BUILD)/tools/qp_tablegen build --manifest tables/airfoils.manifest --polars tables/polars --out tables/generated
+
+# CI check: rerun XFOIL for one airfoil at one Reynolds number and regenerate every C table;
+# both must be byte-identical to what is committed.
+tables-check: tools
+	rm -rf $(BUILD)/polars-check && mkdir -p $(BUILD)/polars-check
+	tables/xfoil_polars.sh -n naca0012 -r 200000 -o $(BUILD)/polars-check
+	for f in $(BUILD)/polars-check/naca0012/*; do \
+	  cmp $$f tables/polars/naca0012/$$(basename $$f) || exit 1; done
+	rm -rf $(BUILD)/gen-check && mkdir -p $(BUILD)/gen-check
+	$(BUILD)/tools/qp_tablegen build --manifest tables/airfoils.manifest --polars tables/polars --out $(BUILD)/gen-check
+	diff -r $(BUILD)/gen-check tables/generated
+	@echo "tables-check: XFOIL rerun and regeneration are byte-identical"
+
+table-sizes: $(BUILD)/libqoptr.a
+	@echo "flash bytes per airfoil table (text+data of its object, float storage):"
+	@for o in $(BUILD)/obj/tables/generated/qp_table_*.o; do \
+	  size $$o | awk -v n=$$(basename $$o .o) 'NR==2 {printf "  %-22s %6d\n", n, $$1+$$2}'; done
+
+clean:
+	rm -rf build
+
+-include $(shell find build -name '*.d' 2>/dev/null)

@@ -1,0 +1,82 @@
+/* Qoptr hover and axial climb: blade element momentum theory with Prandtl losses. */
+#ifndef QP_HOVER_H
+#define QP_HOVER_H
+
+#include "qp_rotor.h"
+#include "qp_atmosphere.h"
+
+/** Operating state of a hover/axial-flight solve. */
+typedef struct {
+    qp_real rotor_speed_rpm;   /**< 1..100000 */
+    qp_real climb_speed_m_s;   /**< axial speed, positive up (climb), negative in descent */
+    bool tip_loss;             /**< Prandtl tip loss */
+    bool root_loss;            /**< Prandtl root loss */
+    qp_airfoil_options aero;   /**< compressibility correction */
+    qp_air air;
+} qp_hover_op;
+
+/** Workspace: last converged inflow angles, used to warm-start the next solve. */
+typedef struct {
+    qp_real phi[QP_MAX_STATIONS];
+    uint8_t n;
+    bool warm;
+    uint32_t evaluations; /**< annulus residual evaluations of the last call */
+} qp_hover_ws;
+
+/** Integrated results (dimensional and non-dimensional on rho pi R^2 (Omega R)^2). */
+typedef struct {
+    qp_real thrust_n, power_w, torque_nm;
+    qp_real ct, cp, cpi, cpo, fm;
+    qp_real collective_rad;
+    qp_real sigma_e, tip_mach;
+    qp_real root_pitching_moment_nm;  /**< aerodynamic, one blade, about the pitch axis (c/4) */
+    qp_real power_loading_n_w;
+    qp_real climb_ratio;              /**< lambda_c */
+    uint16_t trim_iterations;         /**< rotor solves done by qp_hover_trim (1 for a fixed solve) */
+    uint32_t evaluations;             /**< annulus residual evaluations in all */
+} qp_hover_result;
+
+/** Optional per-station distributions (arrays of rotor->n entries). */
+typedef struct {
+    qp_real r[QP_MAX_STATIONS], lambda[QP_MAX_STATIONS], phi_rad[QP_MAX_STATIONS],
+        alpha_rad[QP_MAX_STATIONS], reynolds[QP_MAX_STATIONS], mach[QP_MAX_STATIONS],
+        cl[QP_MAX_STATIONS], cd[QP_MAX_STATIONS], cm[QP_MAX_STATIONS], loss[QP_MAX_STATIONS],
+        dct_dr[QP_MAX_STATIONS], dcp_dr[QP_MAX_STATIONS], pitch_rad[QP_MAX_STATIONS];
+} qp_hover_stations;
+
+/** Worst-case annulus residual evaluations per station solve (bracketing + Brent). */
+#define QP_HOVER_MAX_ANNULUS_EVALS 64
+/** Worst-case rotor solves in one trim (bracketing march + root refinement + stall search). */
+#define QP_HOVER_MAX_TRIM_SOLVES 80
+
+/** Start a workspace cold. @return QP_OK or QP_ERR_NULL. */
+QP_MUST_CHECK qp_status qp_hover_ws_reset(qp_hover_ws *ws);
+
+/**
+ * Solve every annulus at a fixed collective (pitch where twist is zero).
+ * @param stations may be NULL.
+ * @return QP_OK or warnings QP_WARN_RE_CLAMPED | QP_WARN_MACH_CLAMPED | QP_WARN_NO_LIFT (an annulus
+ *         gave no positive thrust: zero induced velocity used there) | QP_WARN_VORTEX_RING (descent
+ *         between -2 v_h and 0: momentum theory invalid, result indicative only) |
+ *         QP_WARN_NOT_CONVERGED (an annulus hit its evaluation bound; best bracket midpoint used);
+ *         errors QP_ERR_NULL, QP_ERR_NONFINITE / QP_ERR_RANGE (diag names the operating field),
+ *         QP_ERR_NO_SOLUTION (non-finite result, never returned as numbers). Outputs are written
+ *         only when the status is not an error.
+ */
+QP_MUST_CHECK qp_status qp_hover_solve(const qp_rotor *rotor, const qp_hover_op *op,
+                                       qp_real collective_rad, qp_hover_ws *ws,
+                                       qp_hover_result *out, qp_hover_stations *stations,
+                                       qp_diag *diag);
+
+/**
+ * Trim the collective to a thrust target (safeguarded secant in a bracket).
+ * @return as qp_hover_solve, plus QP_WARN_STALL when the target exceeds the rotor's maximum
+ *         thrust (the maximum-thrust state is returned) and QP_WARN_NOT_CONVERGED when the solve
+ *         bound QP_HOVER_MAX_TRIM_SOLVES is reached (best state returned); QP_ERR_RANGE for a
+ *         thrust target that is not in (0, 1e7] N (diag "thrust_n").
+ */
+QP_MUST_CHECK qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op,
+                                      qp_real thrust_n, qp_hover_ws *ws, qp_hover_result *out,
+                                      qp_hover_stations *stations, qp_diag *diag);
+
+#endif

@@ -1,0 +1,212 @@
+/* Airfoil table lookup: constant-time in alpha, linear in ln(Re) and Mach, with corrections. */
+#include "qp_airfoil.h"
+#include "qp_math.h"
+
+const char *qp_status_str(qp_status s)
+{
+    switch (s) {
+    case QP_OK: return "ok";
+    case QP_ERR_NULL: return "null pointer";
+    case QP_ERR_NONFINITE: return "non-finite input";
+    case QP_ERR_RANGE: return "input out of range";
+    case QP_ERR_CONFIG: return "invalid configuration";
+    case QP_ERR_TABLE: return "malformed airfoil table";
+    case QP_ERR_NO_SOLUTION: return "no solution";
+    default: break;
+    }
+    if (s < 0) return "unknown error";
+    if (s & QP_WARN_RE_CLAMPED) return "Reynolds number clamped to table";
+    if (s & QP_WARN_MACH_CLAMPED) return "Mach number clamped";
+    if (s & QP_WARN_NOT_CONVERGED) return "not converged (best estimate)";
+    if (s & QP_WARN_STALL) return "stall: target beyond maximum";
+    if (s & QP_WARN_VORTEX_RING) return "vortex-ring state";
+    if (s & QP_WARN_NO_LIFT) return "annulus without lift";
+    if (s & QP_WARN_MODEL_RANGE) return "model outside validity range";
+    return "warning";
+}
+
+static bool ascending_finite(const float *v, unsigned n)
+{
+    for (unsigned i = 0; i < n; i++) {
+        if (!isfinite(v[i])) return false;
+        if (i > 0 && !(v[i] > v[i - 1])) return false;
+    }
+    return true;
+}
+
+qp_status qp_airfoil_validate(const qp_airfoil_table *t)
+{
+    if (t == NULL) return QP_ERR_NULL;
+    if (t->cl == NULL || t->cd == NULL || t->cm == NULL || t->log_re == NULL || t->mach == NULL)
+        return QP_ERR_TABLE;
+    if (t->n_alpha != QP_TABLE_N_ALPHA) return QP_ERR_TABLE;
+    if (t->n_re < 1 || t->n_re > QP_TABLE_MAX_RE) return QP_ERR_TABLE;
+    if (t->n_mach < 1 || t->n_mach > QP_TABLE_MAX_MACH) return QP_ERR_TABLE;
+    if (!(t->thickness_ratio > 0.0f && t->thickness_ratio < 0.5f)) return QP_ERR_TABLE;
+    if (!ascending_finite(t->log_re, t->n_re) || !ascending_finite(t->mach, t->n_mach))
+        return QP_ERR_TABLE;
+    if (t->mach[0] < 0.0f || t->mach[t->n_mach - 1] >= 1.0f) return QP_ERR_TABLE;
+    unsigned n = (unsigned)t->n_re * t->n_mach * QP_TABLE_N_ALPHA;
+    for (unsigned i = 0; i < n; i++) {
+        if (!isfinite(t->cl[i]) || !isfinite(t->cd[i]) || !isfinite(t->cm[i])) return QP_ERR_TABLE;
+        if (t->cd[i] <= 0.0f) return QP_ERR_TABLE;
+    }
+    return QP_OK;
+}
+
+/*
+ * Kaplan's second-order rule for an elliptic cylinder of thickness ratio tau, as quoted by the
+ * reference design: factor = mu + tau/(1+tau) * (mu (mu - 1) + (gamma+1)/4 (mu^2 - 1)^2),
+ * mu = 1/sqrt(1 - M^2). It reduces to Prandtl-Glauert (mu) for tau = 0 and exceeds it for thick
+ * sections, growing like M^4/beta^4; see README "Compressibility" for what was and was not checked.
+ */
+qp_status qp_compressibility_factor(qp_compressibility model, qp_real mach,
+                                    qp_real thickness_ratio, qp_real *factor)
+{
+    if (factor == NULL) return QP_ERR_NULL;
+    if (!qp_finite(mach) || !qp_finite(thickness_ratio)) return QP_ERR_NONFINITE;
+    if (mach < QP_C(0.0) || thickness_ratio < QP_C(0.0)) return QP_ERR_RANGE;
+    qp_status st = QP_OK;
+    if (model == QP_COMPRESS_NONE) {
+        *factor = QP_C(1.0);
+        return QP_OK;
+    }
+    if (model != QP_COMPRESS_PRANDTL_GLAUERT && model != QP_COMPRESS_KAPLAN) return QP_ERR_RANGE;
+    qp_real m = mach;
+    if (m > (qp_real)QP_MACH_CORRECTION_MAX) {
+        m = (qp_real)QP_MACH_CORRECTION_MAX;
+        st = QP_WARN_MACH_CLAMPED;
+    }
+    qp_real mu = QP_C(1.0) / qp_sqrt(QP_C(1.0) - m * m);
+    if (model == QP_COMPRESS_PRANDTL_GLAUERT) {
+        *factor = mu;
+    } else {
+        const qp_real gamma = QP_C(1.4);
+        qp_real tau = thickness_ratio;
+        qp_real m2 = mu * mu - QP_C(1.0);
+        *factor = mu + tau / (QP_C(1.0) + tau) *
+                           (mu * (mu - QP_C(1.0)) + (gamma + QP_C(1.0)) * QP_C(0.25) * m2 * m2);
+    }
+    return st;
+}
+
+/* Locate alpha (degrees, already in [-180, 180)) on the piecewise-uniform grid. */
+static void alpha_index(qp_real a_deg, unsigned *idx, qp_real *frac, qp_real *step_rad)
+{
+    const qp_real in_deg = (qp_real)QP_TABLE_ALPHA_IN_DEG;
+    const qp_real s_in = (qp_real)QP_TABLE_STEP_IN_DEG;
+    const qp_real s_out = (qp_real)QP_TABLE_STEP_OUT_DEG;
+    qp_real s;
+    unsigned base, nseg;
+    if (a_deg < -in_deg) {
+        s = (a_deg + QP_C(180.0)) / s_out;
+        base = 0;
+        nseg = QP_TABLE_N_OUT;
+        *step_rad = s_out * QP_DEG;
+    } else if (a_deg <= in_deg) {
+        s = (a_deg + in_deg) / s_in;
+        base = QP_TABLE_N_OUT;
+        nseg = QP_TABLE_N_IN - 1;
+        *step_rad = s_in * QP_DEG;
+    } else {
+        s = (a_deg - in_deg) / s_out;
+        base = QP_TABLE_N_OUT + QP_TABLE_N_IN - 1;
+        nseg = QP_TABLE_N_OUT;
+        *step_rad = s_out * QP_DEG;
+    }
+    qp_real fl = qp_floor(s);
+    int i = (int)fl;
+    if (i < 0) i = 0;
+    if (i > (int)nseg - 1) i = (int)nseg - 1;
+    *idx = base + (unsigned)i;
+    *frac = qp_clamp(s - (qp_real)i, QP_C(0.0), QP_C(1.0));
+}
+
+/* Locate x on an ascending axis; returns lower index and weight, flags clamping. */
+static bool axis_locate(const float *ax, unsigned n, qp_real x, unsigned *i0, qp_real *w)
+{
+    if (n == 1) {
+        *i0 = 0;
+        *w = QP_C(0.0);
+        return false;
+    }
+    if (x <= (qp_real)ax[0]) {
+        *i0 = 0;
+        *w = QP_C(0.0);
+        return x < (qp_real)ax[0];
+    }
+    if (x >= (qp_real)ax[n - 1]) {
+        *i0 = n - 2;
+        *w = QP_C(1.0);
+        return x > (qp_real)ax[n - 1];
+    }
+    unsigned i = 0;
+    while (i + 2 < n && x >= (qp_real)ax[i + 1]) i++;
+    *i0 = i;
+    *w = (x - (qp_real)ax[i]) / ((qp_real)ax[i + 1] - (qp_real)ax[i]);
+    return false;
+}
+
+qp_status qp_airfoil_coeffs(const qp_airfoil_table *t, qp_real alpha_rad, qp_real reynolds,
+                            qp_real mach, const qp_airfoil_options *options, qp_coeffs *out)
+{
+    if (t == NULL || out == NULL) return QP_ERR_NULL;
+    if (!qp_finite(alpha_rad) || !qp_finite(reynolds) || !qp_finite(mach)) return QP_ERR_NONFINITE;
+    if (reynolds < QP_C(0.0) || mach < QP_C(0.0)) return QP_ERR_RANGE;
+    qp_status st = QP_OK;
+
+    /* Wrap to [-pi, pi): fmod-free so float and double builds behave alike. */
+    qp_real a = alpha_rad;
+    if (a < -QP_PI || a >= QP_PI) {
+        const qp_real two_pi = QP_C(2.0) * QP_PI;
+        a -= two_pi * qp_floor((a + QP_PI) / two_pi);
+        if (a >= QP_PI) a -= two_pi; /* rounding at the seam */
+        if (a < -QP_PI) a = -QP_PI;
+    }
+    unsigned ia;
+    qp_real fa, step_rad;
+    alpha_index(a / QP_DEG, &ia, &fa, &step_rad);
+
+    unsigned ir, im;
+    qp_real wr, wm;
+    /* ln(0) is -inf: Re below the first grid point is detected before taking the log. */
+    qp_real lre = reynolds > QP_C(0.0) ? qp_log(reynolds) : -QP_HUGE;
+    if (axis_locate(t->log_re, t->n_re, lre, &ir, &wr)) st |= QP_WARN_RE_CLAMPED;
+    if (axis_locate(t->mach, t->n_mach, mach, &im, &wm)) st |= QP_WARN_MACH_CLAMPED;
+
+    qp_real cl = QP_C(0.0), cd = QP_C(0.0), cm = QP_C(0.0), dcl = QP_C(0.0);
+    unsigned nr = t->n_re > 1 ? 2u : 1u;
+    unsigned nm = t->n_mach > 1 ? 2u : 1u;
+    for (unsigned jr = 0; jr < nr; jr++) {
+        qp_real wjr = nr == 1 ? QP_C(1.0) : (jr == 0 ? QP_C(1.0) - wr : wr);
+        for (unsigned jm = 0; jm < nm; jm++) {
+            qp_real wjm = nm == 1 ? QP_C(1.0) : (jm == 0 ? QP_C(1.0) - wm : wm);
+            qp_real w = wjr * wjm;
+            size_t base = ((size_t)(ir + jr) * t->n_mach + (im + jm)) * QP_TABLE_N_ALPHA + ia;
+            qp_real l0 = (qp_real)t->cl[base], l1 = (qp_real)t->cl[base + 1];
+            cl += w * (l0 + fa * (l1 - l0));
+            dcl += w * (l1 - l0);
+            qp_real d0 = (qp_real)t->cd[base], d1 = (qp_real)t->cd[base + 1];
+            cd += w * (d0 + fa * (d1 - d0));
+            qp_real m0 = (qp_real)t->cm[base], m1 = (qp_real)t->cm[base + 1];
+            cm += w * (m0 + fa * (m1 - m0));
+        }
+    }
+    dcl /= step_rad;
+
+    if (t->n_mach == 1 && options != NULL && options->compressibility != QP_COMPRESS_NONE) {
+        qp_real k;
+        qp_status cs = qp_compressibility_factor(options->compressibility, mach,
+                                                 (qp_real)t->thickness_ratio, &k);
+        if (QP_IS_ERROR(cs)) return cs;
+        st |= cs;
+        cl *= k;
+        cm *= k;
+        dcl *= k;
+    }
+    out->cl = cl;
+    out->cd = cd;
+    out->cm = cm;
+    out->dcl_dalpha = dcl;
+    return st;
+}

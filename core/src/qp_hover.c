@@ -1,0 +1,453 @@
+/* Hover and axial flight by blade element momentum theory, solved annulus by annulus on phi. */
+#include "qp_hover.h"
+#include "qp_math.h"
+#include "qp_root.h"
+
+#include <string.h>
+
+/* One annulus: everything the residual needs, precomputed once per rotor solve. */
+typedef struct {
+    qp_real r, sigma, theta, lc;     /* lc: climb inflow ratio */
+    qp_real k_tip, k_root;           /* Nb (1 - r) / (2 r), Nb (r - r0) / (2 r) */
+    qp_real re_per_u, mach_per_u;    /* Reynolds and Mach numbers per unit U (U by Omega R) */
+    const qp_airfoil_table *table;
+    const qp_airfoil_options *aero;
+    bool tip, root;
+    /* outputs of the last evaluation */
+    qp_coeffs c;
+    qp_real f_loss, u, re, mach;
+} annulus;
+
+static qp_real prandtl(qp_real k, qp_real phi_abs)
+{
+    /* F = (2/pi) acos(exp(-k/phi)); phi floored so F -> 1 smoothly as phi -> 0. */
+    qp_real x = k / qp_max(phi_abs, QP_C(1e-6));
+    if (x > QP_C(40.0)) return QP_C(1.0);
+    return QP_C(2.0) / QP_PI * qp_acos(qp_exp(-x));
+}
+
+/* Residual g(phi) = sigma/2 C_Fz - 4 F |sin phi| (r sin phi - lc cos phi) (balance / U^2). */
+static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g)
+{
+    annulus *a = (annulus *)ctx;
+    qp_real sp = qp_sin(phi), cp = qp_cos(phi);
+    a->u = a->r / cp;
+    a->re = a->re_per_u * a->u;
+    a->mach = a->mach_per_u * a->u;
+    qp_status st = qp_airfoil_coeffs(a->table, a->theta - phi, a->re, a->mach, a->aero, &a->c);
+    if (QP_IS_ERROR(st)) return st;
+    qp_real f = QP_C(1.0), pa = qp_fabs(phi);
+    if (a->tip) f *= prandtl(a->k_tip, pa);
+    if (a->root) f *= prandtl(a->k_root, pa);
+    a->f_loss = f;
+    qp_real cfz = a->c.cl * cp - a->c.cd * sp;
+    *g = QP_C(0.5) * a->sigma * cfz - QP_C(4.0) * f * qp_fabs(sp) * (a->r * sp - a->lc * cp);
+    return st;
+}
+
+#ifdef QP_REAL_DOUBLE
+#define PHI_TOL QP_C(1e-10)
+#define CT_RTOL QP_C(1e-9)
+#else
+#define PHI_TOL QP_C(2e-6)
+#define CT_RTOL QP_C(2e-5)
+#endif
+
+/*
+ * Solve one annulus for phi. Bracket: phi_lo = atan(lc / r) (no induced flow), where g > 0 if
+ * the section lifts, and phi_hi = theta + 25 deg (alpha = -25 deg: every table gives negative
+ * lift there), widened to 89 deg if needed. A warm start narrows the bracket around the
+ * previous phi. Evaluations are bounded by QP_HOVER_MAX_ANNULUS_EVALS.
+ */
+static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real *phi, unsigned *evals)
+{
+    qp_real lo = qp_atan2(a->lc, a->r), glo, ghi;
+    qp_real hi_max = QP_C(89.0) * QP_DEG;
+    unsigned n = 0, nb = 0;
+    qp_status st = QP_OK, s;
+    qp_real hi = qp_min(qp_max(a->theta + QP_C(25.0) * QP_DEG, lo + QP_C(0.05)), hi_max);
+
+    if (warm && phi_prev > lo && phi_prev < hi_max) {
+        qp_real gp;
+        s = annulus_residual(a, phi_prev, &gp);
+        n++;
+        if (QP_IS_ERROR(s)) return s;
+        qp_real step = qp_max(QP_C(0.02) * qp_fabs(phi_prev), QP_C(2e-3));
+        if (gp == QP_C(0.0)) {
+            *phi = phi_prev;
+            *evals = n;
+            return annulus_residual(a, phi_prev, &gp) | st;
+        }
+        qp_real x2 = gp > QP_C(0.0) ? qp_min(phi_prev + step, hi) : qp_max(phi_prev - step, lo);
+        qp_real g2;
+        s = annulus_residual(a, x2, &g2);
+        n++;
+        if (QP_IS_ERROR(s)) return s;
+        if ((gp > QP_C(0.0)) != (g2 > QP_C(0.0))) {
+            qp_real r;
+            qp_real xa = gp > QP_C(0.0) ? phi_prev : x2, fa = gp > QP_C(0.0) ? gp : g2;
+            qp_real xb = gp > QP_C(0.0) ? x2 : phi_prev, fb = gp > QP_C(0.0) ? g2 : gp;
+            s = qp_root_brent(annulus_residual, a, xa, fa, xb, fb, PHI_TOL, QP_C(0.0),
+                              QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
+            n += nb;
+            if (QP_IS_ERROR(s)) return s;
+            st |= s & QP_WARN_NOT_CONVERGED;
+            *phi = r;
+            *evals = n;
+            return st | (annulus_residual(a, r, &gp) & ~QP_WARN_NOT_CONVERGED);
+        }
+        /* previous phi too far off: fall back to the full bracket */
+    }
+    s = annulus_residual(a, lo, &glo);
+    n++;
+    if (QP_IS_ERROR(s)) return s;
+    if (glo <= QP_C(0.0)) {
+        /* The section gives no thrust even without induced flow: defined answer lambda_i = 0. */
+        *phi = lo;
+        *evals = n;
+        return s | QP_WARN_NO_LIFT;
+    }
+    s = annulus_residual(a, hi, &ghi);
+    n++;
+    if (QP_IS_ERROR(s)) return s;
+    if (ghi > QP_C(0.0) && hi < hi_max) {
+        hi = hi_max;
+        s = annulus_residual(a, hi, &ghi);
+        n++;
+        if (QP_IS_ERROR(s)) return s;
+    }
+    if (ghi > QP_C(0.0)) {
+        *phi = hi;
+        *evals = n;
+        return annulus_residual(a, hi, &ghi) | QP_WARN_NOT_CONVERGED;
+    }
+    qp_real r;
+    s = qp_root_brent(annulus_residual, a, lo, glo, hi, ghi, PHI_TOL, QP_C(0.0),
+                      QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
+    n += nb;
+    if (QP_IS_ERROR(s)) return s;
+    st |= s & QP_WARN_NOT_CONVERGED;
+    *phi = r;
+    *evals = n;
+    qp_real g;
+    return st | (annulus_residual(a, r, &g) & ~QP_WARN_NOT_CONVERGED);
+}
+
+static qp_status fail(qp_diag *d, const char *field, qp_status s)
+{
+    if (d) d->field = field;
+    return s;
+}
+
+static qp_status check_op(const qp_hover_op *op, qp_diag *d)
+{
+    if (!qp_finite(op->rotor_speed_rpm)) return fail(d, "rotor_speed_rpm", QP_ERR_NONFINITE);
+    if (op->rotor_speed_rpm < QP_C(1.0) || op->rotor_speed_rpm > QP_C(100000.0))
+        return fail(d, "rotor_speed_rpm", QP_ERR_RANGE);
+    if (!qp_finite(op->climb_speed_m_s)) return fail(d, "climb_speed_m_s", QP_ERR_NONFINITE);
+    if (!qp_finite(op->air.density_kg_m3)) return fail(d, "air.density_kg_m3", QP_ERR_NONFINITE);
+    if (!qp_finite(op->air.viscosity_pa_s)) return fail(d, "air.viscosity_pa_s", QP_ERR_NONFINITE);
+    if (!qp_finite(op->air.speed_of_sound_m_s)) return fail(d, "air.speed_of_sound_m_s", QP_ERR_NONFINITE);
+    if (op->air.density_kg_m3 < QP_C(0.01) || op->air.density_kg_m3 > QP_C(5.0))
+        return fail(d, "air.density_kg_m3", QP_ERR_RANGE);
+    if (op->air.viscosity_pa_s < QP_C(1e-6) || op->air.viscosity_pa_s > QP_C(1e-4))
+        return fail(d, "air.viscosity_pa_s", QP_ERR_RANGE);
+    if (op->air.speed_of_sound_m_s < QP_C(150.0) || op->air.speed_of_sound_m_s > QP_C(500.0))
+        return fail(d, "air.speed_of_sound_m_s", QP_ERR_RANGE);
+    if (op->aero.compressibility != QP_COMPRESS_NONE && op->aero.compressibility != QP_COMPRESS_PRANDTL_GLAUERT &&
+        op->aero.compressibility != QP_COMPRESS_KAPLAN)
+        return fail(d, "aero.compressibility", QP_ERR_RANGE);
+    return QP_OK;
+}
+
+qp_status qp_hover_ws_reset(qp_hover_ws *ws)
+{
+    if (ws == NULL) return QP_ERR_NULL;
+    memset(ws, 0, sizeof *ws);
+    return QP_OK;
+}
+
+static qp_status check_common(const qp_rotor *rotor, const qp_hover_op *op, qp_hover_ws *ws,
+                              qp_hover_result *out, qp_diag *d)
+{
+    if (rotor == NULL || op == NULL || ws == NULL || out == NULL) return QP_ERR_NULL;
+    if (rotor->n < 1 || rotor->n > QP_MAX_STATIONS) return fail(d, "rotor", QP_ERR_CONFIG);
+    qp_status s = check_op(op, d);
+    if (s != QP_OK) return s;
+    qp_real omega_r = op->rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m;
+    if (qp_fabs(op->climb_speed_m_s) > QP_C(0.5) * omega_r) return fail(d, "climb_speed_m_s", QP_ERR_RANGE);
+    return QP_OK;
+}
+
+/* The solve proper; inputs already validated. */
+static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real collective,
+                       qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stn)
+{
+    qp_real omega = op->rotor_speed_rpm * QP_PI / QP_C(30.0);
+    qp_real vt = omega * rotor->radius_m;
+    qp_real rho = op->air.density_kg_m3;
+    qp_real lc = op->climb_speed_m_s / vt;
+    bool warm = ws->warm && ws->n == rotor->n;
+    qp_status st = QP_OK;
+    qp_real ct = QP_C(0.0), cp = QP_C(0.0), cpi = QP_C(0.0), cpo = QP_C(0.0), mroot = QP_C(0.0);
+    uint32_t evals = 0;
+    qp_hover_ws next;
+    for (unsigned i = 0; i < rotor->n; i++) {
+        annulus a;
+        a.r = rotor->r[i];
+        a.sigma = rotor->sigma[i];
+        a.theta = collective + rotor->twist_rad[i];
+        a.lc = lc;
+        a.k_tip = QP_C(0.5) * (qp_real)rotor->n_blades * (QP_C(1.0) - a.r) / a.r;
+        a.k_root = QP_C(0.5) * (qp_real)rotor->n_blades * (a.r - rotor->r0) / a.r;
+        a.re_per_u = rho * vt * rotor->chord_m[i] / op->air.viscosity_pa_s;
+        a.mach_per_u = vt / op->air.speed_of_sound_m_s;
+        a.table = rotor->airfoil[i];
+        a.aero = &op->aero;
+        a.tip = op->tip_loss;
+        a.root = op->root_loss && rotor->r0 > QP_C(0.0);
+        qp_real phi;
+        unsigned n;
+        qp_status s = solve_annulus(&a, warm ? ws->phi[i] : QP_C(0.0), warm, &phi, &n);
+        evals += n;
+        if (QP_IS_ERROR(s)) return s;
+        st |= s;
+        next.phi[i] = phi;
+        qp_real sp = qp_sin(phi), cph = qp_cos(phi), u2 = a.u * a.u;
+        qp_real cfz = a.c.cl * cph - a.c.cd * sp, cfx = a.c.cl * sp + a.c.cd * cph;
+        qp_real q = QP_C(0.5) * a.sigma * u2;
+        qp_real dct = q * cfz, dcp = q * cfx * a.r;
+        ct += dct * rotor->dr[i];
+        cp += dcp * rotor->dr[i];
+        cpi += q * a.c.cl * sp * a.r * rotor->dr[i];
+        cpo += q * a.c.cd * cph * a.r * rotor->dr[i];
+        qp_real c = rotor->chord_m[i];
+        mroot += QP_C(0.5) * rho * vt * vt * u2 * c * c * a.c.cm * rotor->radius_m * rotor->dr[i];
+        if (stn) {
+            stn->r[i] = a.r;
+            stn->lambda[i] = a.r * sp / cph;
+            stn->phi_rad[i] = phi;
+            stn->alpha_rad[i] = a.theta - phi;
+            stn->pitch_rad[i] = a.theta;
+            stn->reynolds[i] = a.re;
+            stn->mach[i] = a.mach;
+            stn->cl[i] = a.c.cl;
+            stn->cd[i] = a.c.cd;
+            stn->cm[i] = a.c.cm;
+            stn->loss[i] = a.f_loss;
+            stn->dct_dr[i] = dct;
+            stn->dcp_dr[i] = dcp;
+        }
+    }
+    qp_real area = QP_PI * rotor->radius_m * rotor->radius_m;
+    qp_hover_result o;
+    o.ct = ct;
+    o.cp = cp;
+    o.cpi = cpi;
+    o.cpo = cpo;
+    o.thrust_n = ct * rho * area * vt * vt;
+    o.power_w = cp * rho * area * vt * vt * vt;
+    o.torque_nm = o.power_w / omega;
+    o.fm = (ct > QP_C(0.0) && cp > QP_C(0.0)) ? ct * qp_sqrt(ct) / (qp_sqrt(QP_C(2.0)) * cp) : QP_C(0.0);
+    o.collective_rad = collective;
+    o.sigma_e = rotor->sigma_e;
+    o.tip_mach = vt / op->air.speed_of_sound_m_s;
+    o.root_pitching_moment_nm = mroot;
+    o.power_loading_n_w = o.power_w > QP_C(0.0) ? o.thrust_n / o.power_w : QP_C(0.0);
+    o.climb_ratio = lc;
+    o.trim_iterations = 1;
+    o.evaluations = evals;
+    if (!qp_finite(o.ct) || !qp_finite(o.cp) || !qp_finite(o.cpi) || !qp_finite(o.cpo) ||
+        !qp_finite(o.root_pitching_moment_nm) || !qp_finite(o.fm))
+        return QP_ERR_NO_SOLUTION;
+    if (op->climb_speed_m_s < QP_C(0.0) && o.thrust_n > QP_C(0.0)) {
+        qp_real vh = qp_sqrt(o.thrust_n / (QP_C(2.0) * rho * area));
+        if (op->climb_speed_m_s > QP_C(-2.0) * vh) st |= QP_WARN_VORTEX_RING;
+    }
+    next.n = rotor->n;
+    next.warm = true;
+    next.evaluations = evals;
+    *ws = next;
+    *out = o;
+    return st;
+}
+
+qp_status qp_hover_solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real collective_rad,
+                         qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stations,
+                         qp_diag *diag)
+{
+    qp_status s = check_common(rotor, op, ws, out, diag);
+    if (s != QP_OK) return s;
+    if (!qp_finite(collective_rad)) return fail(diag, "collective_rad", QP_ERR_NONFINITE);
+    if (qp_fabs(collective_rad) > QP_C(60.0) * QP_DEG) return fail(diag, "collective_rad", QP_ERR_RANGE);
+    return solve(rotor, op, collective_rad, ws, out, stations);
+}
+
+/* Trim context: CT(collective) - target through full rotor solves. */
+typedef struct {
+    const qp_rotor *rotor;
+    const qp_hover_op *op;
+    qp_hover_ws *ws;
+    qp_real ct_target;
+    qp_hover_result res;
+    unsigned solves;
+    uint32_t evals;
+} trim_ctx;
+
+static qp_status trim_fn(void *ctx, qp_real theta, qp_real *f)
+{
+    trim_ctx *t = (trim_ctx *)ctx;
+    qp_status s = solve(t->rotor, t->op, theta, t->ws, &t->res, NULL);
+    t->solves++;
+    t->evals += t->ws->evaluations;
+    if (QP_IS_ERROR(s)) return s;
+    *f = t->res.ct - t->ct_target;
+    return s & ~QP_WARN_NOT_CONVERGED;
+}
+
+qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n,
+                        qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stations,
+                        qp_diag *diag)
+{
+    qp_status s = check_common(rotor, op, ws, out, diag);
+    if (s != QP_OK) return s;
+    if (!qp_finite(thrust_n)) return fail(diag, "thrust_n", QP_ERR_NONFINITE);
+    if (thrust_n <= QP_C(0.0) || thrust_n > QP_C(1e7)) return fail(diag, "thrust_n", QP_ERR_RANGE);
+    qp_real vt = op->rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m;
+    qp_real area = QP_PI * rotor->radius_m * rotor->radius_m;
+    trim_ctx t;
+    memset(&t, 0, sizeof t);
+    t.rotor = rotor;
+    t.op = op;
+    t.ws = ws;
+    t.ct_target = thrust_n / (op->air.density_kg_m3 * area * vt * vt);
+    const qp_real th_min = QP_C(-10.0) * QP_DEG, th_max = QP_C(45.0) * QP_DEG;
+    const unsigned max_solves = QP_HOVER_MAX_TRIM_SOLVES;
+    qp_real ftol = CT_RTOL * t.ct_target;
+
+    /* Initial guess: linear blade element momentum theory at 0.75 R with a = 5.7 per rad. */
+    unsigned i75 = 0;
+    for (unsigned i = 0; i < rotor->n; i++)
+        if (qp_fabs(rotor->r[i] - QP_C(0.75)) < qp_fabs(rotor->r[i75] - QP_C(0.75))) i75 = i;
+    qp_real sig = qp_max(rotor->sigma_e, QP_C(1e-3));
+    qp_real x = QP_C(6.0) * t.ct_target / (sig * QP_C(5.7)) +
+                QP_C(1.5) * qp_sqrt(t.ct_target / QP_C(2.0)) + op->climb_speed_m_s / vt * QP_C(1.5) -
+                rotor->twist_rad[i75];
+    /* Capped at 12 deg: an unreachable target must be approached from below so the march meets
+     * the first thrust maximum (blade stall) rather than start on the post-stall branch. */
+    x = qp_clamp(x, th_min, QP_C(12.0) * QP_DEG);
+    qp_real fx;
+    s = trim_fn(&t, x, &fx);
+    if (QP_IS_ERROR(s)) return s;
+    qp_status warn = s;
+    /* Bracketing march: steps from the local slope, at most 2 deg (so the first thrust maximum,
+     * blade stall, is not stepped over onto the post-stall branch), at least 0.1 deg. */
+    qp_real xp = x, fp = fx, slope = sig * QP_C(5.7) / QP_C(6.0);
+    qp_real xlo = x, flo = fx, xhi = x, fhi = fx;
+    bool have_lo = fx < QP_C(0.0), have_hi = fx >= QP_C(0.0);
+    bool stalled = false;
+    while (!(have_lo && have_hi) && qp_fabs(fx) > ftol) {
+        if (t.solves >= max_solves) break;
+        qp_real step = -fx / slope;
+        qp_real lim = QP_C(2.0) * QP_DEG, minstep = QP_C(0.1) * QP_DEG;
+        step = qp_clamp(step, -lim, lim);
+        if (qp_fabs(step) < minstep) step = step < QP_C(0.0) ? -minstep : minstep;
+        qp_real xn = qp_clamp(x + step, th_min, th_max);
+        if (xn == x) {
+            stalled = fx < QP_C(0.0);
+            break;
+        }
+        qp_real fn;
+        s = trim_fn(&t, xn, &fn);
+        if (QP_IS_ERROR(s)) return s;
+        warn |= s;
+        if (xn != x && fn != fx) {
+            qp_real sl = (fn - fx) / (xn - x);
+            if (sl > QP_C(0.0)) slope = sl;
+        }
+        if (fn < QP_C(0.0) && fx < QP_C(0.0) && xn > x && fn < fx) {
+            /* Thrust fell as pitch rose: past the maximum before reaching the target. */
+            xp = x;
+            fp = fx;
+            x = xn;
+            fx = fn;
+            stalled = true;
+            break;
+        }
+        xp = x;
+        fp = fx;
+        x = xn;
+        fx = fn;
+        if (fx < QP_C(0.0)) {
+            have_lo = true;
+            xlo = x;
+            flo = fx;
+        } else {
+            have_hi = true;
+            xhi = x;
+            fhi = fx;
+        }
+        if (have_lo && have_hi) break;
+    }
+    if (have_lo && have_hi) {
+        if (xp < x) {
+            xlo = fp < QP_C(0.0) ? xp : xlo;
+            flo = fp < QP_C(0.0) ? fp : flo;
+        }
+        qp_real root;
+        unsigned ne;
+        s = qp_root_brent(trim_fn, &t, xlo, flo, xhi, fhi, QP_C(1e-7), ftol,
+                          max_solves > t.solves ? max_solves - t.solves : 1u, &root, &ne);
+        if (QP_IS_ERROR(s)) return s;
+        warn |= s;
+        x = root;
+    } else if (stalled) {
+        /* Golden-section search for the maximum thrust on [xp - 5 deg, x]. */
+        qp_real a = qp_max(xp - QP_C(5.0) * QP_DEG, th_min), b = x;
+        const qp_real gr = QP_C(0.6180339887);
+        qp_real c1 = b - gr * (b - a), c2 = a + gr * (b - a), f1, f2;
+        s = trim_fn(&t, c1, &f1);
+        if (QP_IS_ERROR(s)) return s;
+        s = trim_fn(&t, c2, &f2);
+        if (QP_IS_ERROR(s)) return s;
+        for (unsigned k = 0; k < 40 && b - a > QP_C(1e-4) * QP_DEG && t.solves < max_solves; k++) {
+            if (f1 > f2) {
+                b = c2;
+                c2 = c1;
+                f2 = f1;
+                c1 = b - gr * (b - a);
+                s = trim_fn(&t, c1, &f1);
+            } else {
+                a = c1;
+                c1 = c2;
+                f1 = f2;
+                c2 = a + gr * (b - a);
+                s = trim_fn(&t, c2, &f2);
+            }
+            if (QP_IS_ERROR(s)) return s;
+        }
+        x = f1 > f2 ? c1 : c2;
+        qp_real fm = f1 > f2 ? f1 : f2;
+        if (fm >= QP_C(0.0)) {
+            /* The maximum exceeds the target after all: refine on the rising side. */
+            qp_real root;
+            unsigned ne;
+            s = qp_root_brent(trim_fn, &t, xlo, flo, x, fm, QP_C(1e-7), ftol,
+                              max_solves > t.solves ? max_solves - t.solves : 1u, &root, &ne);
+            if (QP_IS_ERROR(s)) return s;
+            warn |= s;
+            x = root;
+        } else {
+            warn |= QP_WARN_STALL;
+        }
+    } else if (qp_fabs(fx) > ftol) {
+        warn |= QP_WARN_NOT_CONVERGED;
+    }
+    unsigned solves = t.solves;
+    uint32_t evals = t.evals;
+    s = solve(rotor, op, x, ws, out, stations);
+    if (QP_IS_ERROR(s)) return s;
+    out->trim_iterations = (uint16_t)(solves + 1u);
+    out->evaluations = evals + ws->evaluations;
+    return s | warn;
+}

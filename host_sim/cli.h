@@ -1,0 +1,62 @@
+/* Shared helpers of the qoptr command line: arguments, numbers, tables, JSON. */
+#ifndef QP_CLI_H
+#define QP_CLI_H
+
+#include <stdbool.h>
+#include <stdio.h>
+#include "qp_airfoil.h"
+#include "qp_hover.h"
+
+#define CLI_USAGE 2 /* exit code for bad arguments */
+
+typedef struct {
+    int argc;
+    char **argv;
+    bool *used; /* flags consumed, to report unknown ones */
+} cli_args;
+
+void cli_init(cli_args *a, int argc, char **argv, bool *used);
+/* Value of --key, or NULL. Marks both words used. */
+const char *cli_get(cli_args *a, const char *key);
+bool cli_flag(cli_args *a, const char *key);
+/* Parse --key as a finite number (strict); on error prints a one-line message and returns false. */
+bool cli_number(cli_args *a, const char *key, double *v, bool required);
+/* Report the first argument nobody consumed; returns false if there was one. */
+bool cli_all_used(cli_args *a);
+/* Parse a strict finite number from text. */
+bool cli_parse_number(const char *s, double *v);
+/* A:B:N range */
+bool cli_parse_range(const char *s, double *a, double *b, int *n);
+
+/* Find a compiled-in table by name (case-insensitive); NULL when unknown. */
+const qp_airfoil_table *cli_table(const char *name);
+/* Comma-separated list of known names, for error messages. */
+void cli_table_names(char *buf, size_t n);
+
+/* Print a JSON number (null when not finite: JSON has no NaN). */
+void json_num(FILE *f, const char *key, double v, bool comma);
+void json_str(FILE *f, const char *key, const char *v, bool comma);
+
+int cmd_polar(int argc, char **argv);
+int cmd_c81_export(int argc, char **argv);
+int cmd_hover(int argc, char **argv);
+int cmd_validate_kh(int argc, char **argv);
+int cmd_optimize(int argc, char **argv);
+
+
+
+/* Knight & Hefner validation rows (cmd_validate.c). */
+typedef struct {
+    int blades;
+    double theta_deg, ct_meas, cp_meas, ct_pred, cp_pred, fm_meas, fm_pred;
+    qp_status st_ct, st_cp;
+} kh_row;
+int kh_compute(const char *path, bool tip, bool root, kh_row *rows, int *n_rows, char *err, size_t errlen);
+
+/* Radial distributions of a hover solution as an SVG (pitch, alpha, chord, inflow, dCT/dr, Re, Cl). */
+int hover_plot_radial(const char *path, const qp_rotor *rot, const qp_hover_stations *s, const char *title);
+/* Off-design curve (FM, power, power loading against thrust) of a rotor as an SVG. */
+int hover_plot_offdesign(const char *path, const qp_rotor *rot, const qp_hover_op *op, double t0, double t1,
+                         int n, const char *title, double *stall_thrust_n);
+
+#endif

@@ -1,0 +1,34 @@
+/* qoptr: the Qoptr host tool. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: qoptr COMMAND [options]\n"
+            "  polar       --airfoil NAME --re RE [--mach M] (--alpha-deg A | --summary) [--json|--csv] [--plot F.svg]\n"
+            "  c81-export  --airfoil NAME --re RE [--mach-list M1,M2..] [--compressibility none|pg|kaplan] --out F.c81\n"
+            "  hover       --rotor FILE (--thrust-n T | --collective-deg TH) [--rpm N] [--climb-mps V]\n"
+            "              [--no-tip-loss] [--no-root-loss] [--compressibility none|pg|kaplan] [--json]\n"
+            "              [--csv STATIONS.csv] [--sweep-thrust-n A:B:N [--plot F.svg]] [--plot-radial F.svg]\n"
+            "  validate-kh [--data knight_hefner_tn626.csv] [--markdown] [--plot F.svg]\n"
+            "  optimize    --rotor FILE --spec FILE [--json] [--out FILE.ini] [--plot PREFIX] [--quiet]\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? CLI_USAGE : 0;
+    }
+    if (strcmp(argv[1], "polar") == 0) return cmd_polar(argc, argv);
+    if (strcmp(argv[1], "c81-export") == 0) return cmd_c81_export(argc, argv);
+    if (strcmp(argv[1], "hover") == 0) return cmd_hover(argc, argv);
+    if (strcmp(argv[1], "validate-kh") == 0) return cmd_validate_kh(argc, argv);
+    if (strcmp(argv[1], "optimize") == 0) return cmd_optimize(argc, argv);
+    fprintf(stderr, "qoptr: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return CLI_USAGE;
+}

@@ -1,0 +1,24 @@
+/* Rotor files: INI-style, units in key names. See README "Rotor files". */
+#ifndef QP_ROTOR_FILE_H
+#define QP_ROTOR_FILE_H
+
+#include <stdio.h>
+#include "qp_hover.h"
+
+typedef struct {
+    qp_rotor_def def;
+    qp_hover_op op;         /* rotor speed, atmosphere, losses, compressibility */
+    char name[64];
+    char airfoil_names[QP_MAX_AIRFOIL_SEGMENTS][32];
+    double altitude_m, temperature_offset_k; /* when the ISA form was used */
+    bool isa;
+} rotor_file;
+
+/* Parse; on error returns -1 and writes "FILE:LINE: message" into err. */
+int rotor_file_load(const char *path, rotor_file *rf, char *err, size_t errlen);
+/* Parse from text (tests); name is used in messages. */
+int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *err, size_t errlen);
+/* Write a rotor file that rotor_file_load reads back to the same definition (shapes as tables). */
+int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment);
+
+#endif

@@ -1,0 +1,463 @@
+/* qp_tablegen: turns XFOIL polars (tables/polars) into compiled-in C tables (tables/generated).
+ *   qp_tablegen scan-log LOG                 summary of an XFOIL stdout capture (a .runlog)
+ *   qp_tablegen build --manifest M --polars DIR --out DIR
+ *   qp_tablegen c81-import FILE --name N --re RE --out DIR
+ */
+#include "tg_lib.h"
+#include "qp_airfoil.h"
+#include "c81.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_AIRFOILS 64
+#define MAX_RE 16
+
+static const char *GEN_COMMAND =
+    "build/tools/qp_tablegen build --manifest tables/airfoils.manifest --polars tables/polars "
+    "--out tables/generated   (make tables-c)";
+
+typedef struct {
+    char name[32];
+    char source[128]; /* naca:0012 | file:rc10b3.dat | c81:path */
+    bool stall_model;
+    double c81_re;
+} entry;
+
+typedef struct {
+    entry e[MAX_AIRFOILS];
+    int n;
+    double re[MAX_RE];
+    int n_re;
+} manifest;
+
+static int die(const char *msg)
+{
+    fprintf(stderr, "qp_tablegen: %s\n", msg);
+    return 1;
+}
+
+static int read_manifest(const char *path, manifest *m)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "qp_tablegen: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    char line[512];
+    int ln = 0;
+    memset(m, 0, sizeof *m);
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        char *h = strchr(line, '#');
+        if (h) *h = '\0';
+        char a[128], b[128], c[128] = "";
+        int k = sscanf(line, "%127s %127s %127s", a, b, c);
+        if (k <= 0) continue;
+        if (strcmp(a, "reynolds") == 0) {
+            char *p = line + strlen("reynolds") + (size_t)(strstr(line, "reynolds") - line);
+            while (m->n_re < MAX_RE) {
+                char *end;
+                double v = strtod(p, &end);
+                if (end == p) break;
+                m->re[m->n_re++] = v;
+                p = end;
+            }
+            continue;
+        }
+        if (k < 2 || m->n >= MAX_AIRFOILS) {
+            fprintf(stderr, "qp_tablegen: %s:%d: expected 'name source [stall_model]'\n", path, ln);
+            fclose(f);
+            return -1;
+        }
+        entry *e = &m->e[m->n++];
+        snprintf(e->name, sizeof e->name, "%s", a);
+        snprintf(e->source, sizeof e->source, "%s", b);
+        e->stall_model = strcmp(c, "stall_model") == 0;
+        if (strncmp(c, "re=", 3) == 0) e->c81_re = atof(c + 3);
+    }
+    fclose(f);
+    if (m->n_re < 1) {
+        fprintf(stderr, "qp_tablegen: %s: no 'reynolds' line\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static int read_polar_file(const char *path, tg_polar *p, bool *present)
+{
+    FILE *f = fopen(path, "r");
+    *present = f != NULL;
+    if (!f) return 0;
+    char err[160];
+    int r = tg_parse_polar(f, p, err, sizeof err);
+    fclose(f);
+    if (r) fprintf(stderr, "qp_tablegen: %s: %s\n", path, err);
+    return r;
+}
+
+/* .runlog: the scan-log summary; returns failures and whether the run completed. */
+static void read_runlog(const char *path, int *n_failed, bool *completed, double *failed, int max)
+{
+    FILE *f = fopen(path, "r");
+    *n_failed = 0;
+    *completed = false;
+    if (!f) return;
+    char line[256];
+    while (fgets(line, sizeof line, f)) {
+        double a;
+        int st;
+        if (sscanf(line, "failed %lf", &a) == 1 && *n_failed < max) failed[(*n_failed)++] = a;
+        if (sscanf(line, "exit_status %d", &st) == 1) *completed = st == 0;
+    }
+    fclose(f);
+}
+
+/* A sequence may be stored in up to three parts (restarts after XFOIL gave up): one polar. */
+static int read_parts(const char *polars, const char *name, double re, const char *dir, tg_polar *p, bool *present)
+{
+    static tg_polar part;
+    char path[600];
+    *present = false;
+    memset(p, 0, sizeof *p);
+    for (int k = 1; k <= 3; k++) {
+        if (k == 1) snprintf(path, sizeof path, "%s/%s/re%07.0f_%s.pol", polars, name, re, dir);
+        else snprintf(path, sizeof path, "%s/%s/re%07.0f_%s_%d.pol", polars, name, re, dir, k);
+        bool here;
+        if (read_polar_file(path, &part, &here)) return -1;
+        if (!here) continue;
+        if (!*present) {
+            *p = part;
+            *present = true;
+            continue;
+        }
+        for (int i = 0; i < part.n && p->n < TG_MAX_POINTS; i++) {
+            p->alpha[p->n] = part.alpha[i];
+            p->cl[p->n] = part.cl[i];
+            p->cd[p->n] = part.cd[i];
+            p->cm[p->n] = part.cm[i];
+            p->n++;
+        }
+    }
+    return 0;
+}
+
+static void read_runlog_parts(const char *polars, const char *name, double re, const char *dir, int *nf,
+                              bool *completed, double *failed)
+{
+    char path[600];
+    *nf = 0;
+    *completed = false;
+    for (int k = 1; k <= 3; k++) {
+        if (k == 1) snprintf(path, sizeof path, "%s/%s/re%07.0f_%s.runlog", polars, name, re, dir);
+        else snprintf(path, sizeof path, "%s/%s/re%07.0f_%s_%d.runlog", polars, name, re, dir, k);
+        int n;
+        bool c;
+        FILE *f = fopen(path, "r");
+        if (!f) continue;
+        fclose(f);
+        read_runlog(path, &n, &c, failed + *nf, TG_MAX_POINTS - *nf);
+        *nf += n;
+        *completed = c;
+    }
+}
+
+static void emit_array_prec(FILE *o, const char *name, const float *v, int n, int prec);
+static void emit_array(FILE *o, const char *name, const float *v, int n)
+{
+    emit_array_prec(o, name, v, n, 6);
+}
+
+/* prec significant digits: 6 for coefficients (XFOIL prints 4-5), 9 (exact float) for axes. */
+static void emit_array_prec(FILE *o, const char *name, const float *v, int n, int prec)
+{
+    fprintf(o, "static const float %s[%d] = {\n", name, n);
+    for (int i = 0; i < n; i++) {
+        char buf[48];
+        snprintf(buf, sizeof buf, "%.*g", prec, (double)v[i]);
+        if (!strpbrk(buf, ".en")) strcat(buf, ".0");
+        fprintf(o, "%s%sf,", i % 8 == 0 ? "    " : " ", buf);
+        if (i % 8 == 7 || i == n - 1) fputc('\n', o);
+    }
+    fputs("};\n", o);
+}
+
+typedef struct {
+    char title[96];
+    char coord_note[256];
+    tg_geometry geo;
+    char version[32];
+    double ncrit;
+    int n_re;
+    double re[MAX_RE];
+    float cl[MAX_RE * QP_TABLE_N_ALPHA], cd[MAX_RE * QP_TABLE_N_ALPHA], cm[MAX_RE * QP_TABLE_N_ALPHA];
+    char notes[MAX_RE][640];
+} built;
+
+static int build_one(const manifest *m, const entry *e, const char *polars, const char *coord_dir,
+                     built *b)
+{
+    char path[600], err[200];
+    memset(b, 0, sizeof *b);
+    snprintf(path, sizeof path, "%s/%s/geometry.dat", polars, e->name);
+    FILE *g = fopen(path, "r");
+    if (!g) {
+        fprintf(stderr, "qp_tablegen: %s: missing (run make tables)\n", path);
+        return -1;
+    }
+    char first[128] = "";
+    if (!fgets(first, sizeof first, g)) first[0] = '\0';
+    first[strcspn(first, "\r\n")] = '\0';
+    char *t = first;
+    while (*t == ' ') t++;
+    snprintf(b->title, sizeof b->title, "%s", t);
+    rewind(g);
+    int r = tg_parse_geometry(g, &b->geo, err, sizeof err);
+    fclose(g);
+    if (r) {
+        fprintf(stderr, "qp_tablegen: %s: %s\n", path, err);
+        return -1;
+    }
+    if (strncmp(e->source, "naca:", 5) == 0)
+        snprintf(b->coord_note, sizeof b->coord_note, "XFOIL's NACA %s generator", e->source + 5);
+    else
+        snprintf(b->coord_note, sizeof b->coord_note, "Selig file %s from %s (UIUC database copy)",
+                 e->source + 5, coord_dir);
+    b->n_re = m->n_re;
+    for (int k = 0; k < m->n_re; k++) {
+        double re = m->re[k];
+        b->re[k] = re;
+        static tg_polar up, dn;
+        bool hu, hd;
+        char pu[600];
+        snprintf(pu, sizeof pu, "%s/%s/re%07.0f_up.pol", polars, e->name, re);
+        if (read_parts(polars, e->name, re, "up", &up, &hu) || read_parts(polars, e->name, re, "dn", &dn, &hd))
+            return -1;
+        if (!hu && !hd) {
+            fprintf(stderr, "qp_tablegen: %s: missing (run make tables)\n", pu);
+            return -1;
+        }
+        const tg_polar *pp = hu ? &up : &dn;
+        if (fabs(pp->re - re) > 0.5) {
+            fprintf(stderr, "qp_tablegen: %s: Reynolds number %.0f, expected %.0f\n", pu, pp->re, re);
+            return -1;
+        }
+        snprintf(b->version, sizeof b->version, "%s", pp->version);
+        b->ncrit = pp->ncrit;
+        tg_inner in;
+        if (tg_merge(hu ? &up : NULL, hd ? &dn : NULL, &in, err, sizeof err)) {
+            fprintf(stderr, "qp_tablegen: %s Re %.0f: %s\n", e->name, re, err);
+            return -1;
+        }
+        double fu[TG_MAX_POINTS], fd[TG_MAX_POINTS];
+        int nfu, nfd;
+        bool cu, cdn;
+        read_runlog_parts(polars, e->name, re, "up", &nfu, &cu, fu);
+        read_runlog_parts(polars, e->name, re, "dn", &nfd, &cdn, fd);
+        char stall[200] = "";
+        if (e->stall_model) {
+            tg_linfit fit;
+            double clm, am;
+            if (tg_apply_stall_model(&in, &b->geo, re, &fit, &clm, &am) == 0)
+                snprintf(stall, sizeof stall, "; stall model Clmax %.3f at %.2f deg", clm, am);
+            else
+                snprintf(stall, sizeof stall, "; stall model not applicable (kept XFOIL data)");
+        }
+        char *nt = b->notes[k];
+        int w = snprintf(nt, sizeof b->notes[k],
+                         " * Re %7.0f: data %.1f..%.1f deg, %d gap node(s) filled, XFOIL "
+                         "non-converged:",
+                         re, in.alpha[in.i_lo], in.alpha[in.i_hi], in.n_filled);
+        int nf = 0;
+        for (int i = 0; i < nfu + nfd && w < 560; i++, nf++)
+            w += snprintf(nt + w, sizeof b->notes[k] - (size_t)w, " %.1f", i < nfu ? fu[i] : fd[i - nfu]);
+        if (nf == 0) w += snprintf(nt + w, sizeof b->notes[k] - (size_t)w, " none");
+        if (!cu || !cdn)
+            w += snprintf(nt + w, sizeof b->notes[k] - (size_t)w, "; last %s run stopped by timeout",
+                          !cu ? "upward" : "downward");
+        snprintf(nt + w, sizeof b->notes[k] - (size_t)w, "%s", stall);
+        double al[QP_TABLE_N_ALPHA], l[QP_TABLE_N_ALPHA], d[QP_TABLE_N_ALPHA], mm[QP_TABLE_N_ALPHA];
+        tg_full_range(&in, b->geo.symmetric, al, l, d, mm);
+        for (int i = 0; i < QP_TABLE_N_ALPHA; i++) {
+            b->cl[k * QP_TABLE_N_ALPHA + i] = (float)l[i];
+            b->cd[k * QP_TABLE_N_ALPHA + i] = (float)d[i];
+            b->cm[k * QP_TABLE_N_ALPHA + i] = (float)mm[i];
+        }
+    }
+    return 0;
+}
+
+static int write_table(const char *out_dir, const entry *e, const built *b, const char *src_note)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/qp_table_%s.c", out_dir, e->name);
+    FILE *o = fopen(path, "w");
+    if (!o) {
+        fprintf(stderr, "qp_tablegen: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    int n = b->n_re * QP_TABLE_N_ALPHA;
+    fprintf(o, "/* Generated by qp_tablegen: do not edit; regenerate with `make tables`.\n");
+    fprintf(o, " * Airfoil %s (\"%s\"), coordinates: %s.\n", e->name, b->title, b->coord_note);
+    fprintf(o, " * %s\n", src_note);
+    fprintf(o, " * Geometry from the repaneled coordinates: t/c %.4f, camber %.4f at x/c %.3f, max "
+               "upper height %.4f%s.\n",
+            b->geo.thickness, b->geo.camber, b->geo.x_camber, b->geo.y_upper,
+            b->geo.symmetric ? ", symmetric (Cl, Cm antisymmetrised, Cd symmetrised)" : "");
+    fprintf(o, " * Alpha grid: -180..-30 step 5, -25..25 step 0.5, 30..180 step 5 deg (%d points).\n",
+            QP_TABLE_N_ALPHA);
+    fprintf(o, " * Post-processing: interior gaps filled linearly; beyond the extreme converged points,\n"
+               " * Viterna-Corrigan (Cd_max %.2f) to +-90 deg matched in value at the last point,\n"
+               " * -0.7 x mirrored Viterna lift to 180-a_s, then linear to Cl 0 and Cd(0) at +-180;\n"
+               " * Cm flat plate (centre of pressure 0.25c -> 0.5c at 90 -> 0.75c at 180) plus the\n"
+               " * last Cm offset decaying linearly to zero at 90 deg.\n",
+            TG_CD_MAX);
+    for (int k = 0; k < b->n_re; k++) fprintf(o, "%s\n", b->notes[k]);
+    fprintf(o, " * Command: %s\n */\n", GEN_COMMAND);
+    fprintf(o, "#include \"qp_airfoil.h\"\n\n");
+    float lre[MAX_RE], mach0 = 0.0f;
+    for (int k = 0; k < b->n_re; k++) lre[k] = (float)log(b->re[k]);
+    emit_array_prec(o, "log_re", lre, b->n_re, 9);
+    fprintf(o, "static const float mach[1] = {%.1ff};\n", (double)mach0);
+    emit_array(o, "cl", b->cl, n);
+    emit_array(o, "cd", b->cd, n);
+    emit_array(o, "cm", b->cm, n);
+    fprintf(o, "\nconst qp_airfoil_table qp_table_%s = {\n", e->name);
+    fprintf(o, "    .name = \"%s\",\n    .title = \"%s\",\n", e->name, b->title);
+    fprintf(o, "    .thickness_ratio = %.5ff,\n    .camber_ratio = %.5ff,\n    .camber_x = %.4ff,\n"
+               "    .upper_height_ratio = %.5ff,\n",
+            b->geo.thickness, b->geo.camber, b->geo.x_camber, b->geo.y_upper);
+    fprintf(o, "    .n_re = %d,\n    .n_mach = 1,\n    .n_alpha = %d,\n", b->n_re, QP_TABLE_N_ALPHA);
+    fprintf(o, "    .log_re = log_re,\n    .mach = mach,\n    .cl = cl,\n    .cd = cd,\n    .cm = cm,\n};\n");
+    return fclose(o) ? -1 : 0;
+}
+
+static int write_registry(const char *out_dir, const manifest *m)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/qp_tables.h", out_dir);
+    FILE *h = fopen(path, "w");
+    if (!h) return -1;
+    fprintf(h, "/* Generated by qp_tablegen from tables/airfoils.manifest: the compiled-in tables. */\n");
+    fprintf(h, "#ifndef QP_TABLES_H\n#define QP_TABLES_H\n\n#include \"qp_airfoil.h\"\n\n");
+    for (int i = 0; i < m->n; i++) fprintf(h, "extern const qp_airfoil_table qp_table_%s;\n", m->e[i].name);
+    fprintf(h, "\n#define QP_TABLES_COUNT %d\n", m->n);
+    fprintf(h, "/** Every table, in manifest order (referencing this pulls all of them in). */\n");
+    fprintf(h, "extern const qp_airfoil_table *const qp_tables_all[QP_TABLES_COUNT];\n\n#endif\n");
+    if (fclose(h)) return -1;
+    snprintf(path, sizeof path, "%s/qp_tables_registry.c", out_dir);
+    FILE *c = fopen(path, "w");
+    if (!c) return -1;
+    fprintf(c, "/* Generated by qp_tablegen: list of all compiled-in tables. */\n#include \"qp_tables.h\"\n\n");
+    fprintf(c, "const qp_airfoil_table *const qp_tables_all[QP_TABLES_COUNT] = {\n");
+    for (int i = 0; i < m->n; i++) fprintf(c, "    &qp_table_%s,\n", m->e[i].name);
+    fprintf(c, "};\n");
+    return fclose(c) ? -1 : 0;
+}
+
+static int c81_import(const char *file, const char *name, double re, double thickness, const char *out_dir)
+{
+    FILE *f = fopen(file, "r");
+    if (!f) {
+        fprintf(stderr, "qp_tablegen: %s: %s\n", file, strerror(errno));
+        return 1;
+    }
+    static c81_table t;
+    char err[200];
+    int r = c81_read(f, &t, err, sizeof err);
+    fclose(f);
+    if (r) {
+        fprintf(stderr, "qp_tablegen: %s: %s\n", file, err);
+        return 1;
+    }
+    char path[600];
+    snprintf(path, sizeof path, "%s/qp_table_%s.c", out_dir, name);
+    FILE *o = fopen(path, "w");
+    if (!o) return die("cannot write output");
+    int nm = t.cl.n_mach, n = nm * QP_TABLE_N_ALPHA;
+    static float cl[C81_MAX_MACH * QP_TABLE_N_ALPHA], cd[C81_MAX_MACH * QP_TABLE_N_ALPHA],
+        cm[C81_MAX_MACH * QP_TABLE_N_ALPHA];
+    float mach[C81_MAX_MACH];
+    c81_to_grid(&t, mach, cl, cd, cm);
+    fprintf(o, "/* Generated by qp_tablegen c81-import: do not edit.\n * Source: C81 file %s (\"%s\"), "
+               "%d Mach numbers; taken as valid at Re %.0f.\n * Resampled linearly onto the standard "
+               "alpha grid; Mach interpolation of Cd and Cm onto the Cl Mach set.\n */\n",
+            file, t.title, nm, re);
+    fprintf(o, "#include \"qp_airfoil.h\"\n\n");
+    float lre = (float)log(re);
+    emit_array_prec(o, "log_re", &lre, 1, 9);
+    emit_array_prec(o, "mach", mach, nm, 9);
+    emit_array(o, "cl", cl, n);
+    emit_array(o, "cd", cd, n);
+    emit_array(o, "cm", cm, n);
+    fprintf(o, "\nconst qp_airfoil_table qp_table_%s = {\n    .name = \"%s\",\n    .title = \"%s\",\n",
+            name, name, t.title);
+    fprintf(o, "    .thickness_ratio = %.5ff,\n    .n_re = 1,\n    .n_mach = %d,\n    .n_alpha = %d,\n",
+            thickness, nm, QP_TABLE_N_ALPHA);
+    fprintf(o, "    .log_re = log_re,\n    .mach = mach,\n    .cl = cl,\n    .cd = cd,\n    .cm = cm,\n};\n");
+    return fclose(o) ? 1 : 0;
+}
+
+static const char *opt(int argc, char **argv, const char *key, const char *def)
+{
+    for (int i = 2; i + 1 < argc; i++)
+        if (strcmp(argv[i], key) == 0) return argv[i + 1];
+    return def;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) return die("usage: qp_tablegen scan-log LOG | build ... | c81-import ...");
+    if (strcmp(argv[1], "scan-log") == 0) {
+        if (argc < 3) return die("scan-log needs a file");
+        FILE *f = fopen(argv[2], "r");
+        if (!f) return die("cannot open log");
+        tg_runlog lg;
+        tg_parse_xfoil_log(f, &lg);
+        fclose(f);
+        printf("# summary of XFOIL standard output (qp_tablegen scan-log)\n");
+        printf("exit_status %d\nattempted %d\n", lg.exit_status, lg.n_attempted);
+        if (!isnan(lg.last_alpha)) printf("last_alpha %.3f\n", lg.last_alpha);
+        for (int i = 0; i < lg.n_failed; i++) printf("failed %.3f\n", lg.failed[i]);
+        return 0;
+    }
+    if (strcmp(argv[1], "build") == 0) {
+        const char *man = opt(argc, argv, "--manifest", "tables/airfoils.manifest");
+        const char *pol = opt(argc, argv, "--polars", "tables/polars");
+        const char *out = opt(argc, argv, "--out", "tables/generated");
+        const char *coords = opt(argc, argv, "--coords-label", "../shared/airfoils");
+        static manifest m;
+        if (read_manifest(man, &m)) return 1;
+        static built b;
+        for (int i = 0; i < m.n; i++) {
+            if (strncmp(m.e[i].source, "c81:", 4) == 0) {
+                if (c81_import(m.e[i].source + 4, m.e[i].name, m.e[i].c81_re > 0 ? m.e[i].c81_re : 1e6,
+                               0.12, out))
+                    return 1;
+                continue;
+            }
+            if (build_one(&m, &m.e[i], pol, coords, &b)) return 1;
+            char note[300];
+            snprintf(note, sizeof note,
+                     "XFOIL %s, viscous, Mach 0, ncrit %.1f, PANE, ITER 100; sequences 0 -> +25 and "
+                     "0 -> -25 deg, step 0.5 (tables/xfoil_polars.sh).",
+                     b.version, b.ncrit);
+            if (write_table(out, &m.e[i], &b, note)) return 1;
+            fprintf(stderr, "qp_tablegen: %-10s %d Re x %d alpha -> qp_table_%s.c\n", m.e[i].name,
+                    b.n_re, QP_TABLE_N_ALPHA, m.e[i].name);
+        }
+        return write_registry(out, &m) ? die("cannot write registry") : 0;
+    }
+    if (strcmp(argv[1], "c81-import") == 0) {
+        if (argc < 3) return die("c81-import needs a file");
+        const char *name = opt(argc, argv, "--name", NULL);
+        const char *re = opt(argc, argv, "--re", NULL);
+        const char *tc = opt(argc, argv, "--thickness", "0.12");
+        if (!name || !re) return die("c81-import needs --name and --re");
+        return c81_import(argv[2], name, atof(re), atof(tc), opt(argc, argv, "--out", "."));
+    }
+    return die("unknown command (scan-log, build, c81-import)");
+}

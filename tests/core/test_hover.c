@@ -1,0 +1,396 @@
+/* Hover BEMT: atmosphere, reference rotor, analytic cases, robustness, bounds. */
+#include "qp_test.h"
+#include "qp_hover.h"
+#include "qp_tables.h"
+#include "rotor_file.h"
+
+#define PI 3.14159265358979323846
+#define D2R (PI / 180.0)
+
+static void test_isa(void)
+{
+    qp_air a;
+    qp_diag d = {0};
+    CHECK(qp_atmosphere_isa(250.0f, 15.0f, &a, &d) == QP_OK);
+    CHECK_NEAR(a.density_kg_m3, 1.136, 0.0005);
+    CHECK_NEAR(a.viscosity_pa_s, 1.85e-5, 0.005e-5);
+    CHECK_NEAR(a.speed_of_sound_m_s, 348.1, 0.05);
+    CHECK(qp_atmosphere_isa(0.0f, 0.0f, &a, &d) == QP_OK);
+    CHECK_NEAR(a.density_kg_m3, 1.225, 0.0005);
+    CHECK(qp_atmosphere_isa(NAN, 0.0f, &a, &d) == QP_ERR_NONFINITE);
+    CHECK(d.field && strcmp(d.field, "altitude_m") == 0);
+    CHECK(qp_atmosphere_isa(0.0f, 500.0f, &a, &d) == QP_ERR_RANGE);
+    CHECK(d.field && strcmp(d.field, "temperature_offset_k") == 0);
+    CHECK(qp_atmosphere_custom(1.2f, 1.8e-5f, 0.0f, &a, &d) == QP_ERR_RANGE);
+    CHECK(d.field && strcmp(d.field, "speed_of_sound_m_s") == 0);
+}
+
+static rotor_file baseline(void)
+{
+    static rotor_file rf;
+    char err[200];
+    int r = rotor_file_load("host_sim/rotors/baseline_700.ini", &rf, err, sizeof err);
+    if (r) printf("%s\n", err);
+    CHECK(r == 0);
+    return rf;
+}
+
+/* Reference design: FM 0.5556, 630.1 W at 82.42 N (issue acceptance: FM +-0.01, power 2 %).
+ * Golden values from the double build; both builds must stay within 0.0005 in FM of them, so
+ * the float and double builds agree within 0.001. */
+static void test_baseline_reference(void)
+{
+    rotor_file rf = baseline();
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+    CHECK_NEAR(rot.sigma_e, 0.05, 1e-5);
+    qp_hover_ws ws;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    qp_hover_result r;
+    qp_status s = qp_hover_trim(&rot, &rf.op, 82.42f, &ws, &r, NULL, &d);
+    CHECK(s == QP_OK);
+    CHECK_REL(r.thrust_n, 82.42, 1e-4);
+    CHECK_NEAR(r.fm, 0.5556, 0.01);
+    CHECK_REL(r.power_w, 630.1, 0.02);
+    CHECK_NEAR(r.ct, 0.002285, 0.000005);
+    CHECK_NEAR(r.tip_mach, 0.361, 0.0005);
+    CHECK_NEAR(r.fm, 0.55414, 0.0005);     /* golden (double build) */
+    CHECK_REL(r.power_w, 631.66, 0.001);   /* golden (double build) */
+    CHECK(r.trim_iterations <= QP_HOVER_MAX_TRIM_SOLVES + 1);
+    CHECK(r.evaluations <= (uint32_t)(QP_HOVER_MAX_TRIM_SOLVES + 1) * rot.n * QP_HOVER_MAX_ANNULUS_EVALS);
+    /* fixed collective reproduces the trimmed state */
+    qp_hover_result f;
+    CHECK(qp_hover_solve(&rot, &rf.op, r.collective_rad, &ws, &f, NULL, &d) == QP_OK);
+    CHECK_REL(f.thrust_n, r.thrust_n, 1e-5);
+    /* cold start gives the same answer as warm */
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    CHECK(qp_hover_solve(&rot, &rf.op, r.collective_rad, &ws, &f, NULL, &d) == QP_OK);
+    CHECK_REL(f.power_w, r.power_w, 1e-5);
+}
+
+/* --- analytic cases on a linear-lift, constant-drag table made here ------------------------ */
+static float lin_cl[QP_TABLE_N_ALPHA], lin_cd[QP_TABLE_N_ALPHA], lin_cm[QP_TABLE_N_ALPHA];
+static const float lin_lre[1] = {13.8155106f}, lin_mach[1] = {0.0f};
+#define A_LIFT (2.0 * PI)
+#define CD0 0.01
+
+static const qp_airfoil_table *linear_table(void)
+{
+    static qp_airfoil_table t;
+    for (int k = 0; k < QP_TABLE_N_ALPHA; k++) {
+        double a = k < QP_TABLE_N_OUT ? -180.0 + 5.0 * k
+                   : k < QP_TABLE_N_OUT + QP_TABLE_N_IN ? -25.0 + 0.5 * (k - QP_TABLE_N_OUT)
+                                                        : 25.0 + 5.0 * (k - QP_TABLE_N_OUT - QP_TABLE_N_IN + 1);
+        lin_cl[k] = (float)(A_LIFT * a * D2R);
+        lin_cd[k] = (float)CD0;
+        lin_cm[k] = 0.0f;
+    }
+    t.name = "linear";
+    t.title = "linear lift 2 pi, Cd 0.01";
+    t.thickness_ratio = 0.12f;
+    t.n_re = 1;
+    t.n_mach = 1;
+    t.n_alpha = QP_TABLE_N_ALPHA;
+    t.log_re = lin_lre;
+    t.mach = lin_mach;
+    t.cl = lin_cl;
+    t.cd = lin_cd;
+    t.cm = lin_cm;
+    return &t;
+}
+
+/* Rotor of radius 1 m, r0 = 0.2, 40 uniform stations; shapes given at the station radii. */
+#define NST 40
+#define R0 0.2
+static double station_r(int i) { return R0 + (1.0 - R0) * (i + 0.5) / NST; }
+
+static qp_rotor_def analytic_def(void)
+{
+    qp_rotor_def d;
+    memset(&d, 0, sizeof d);
+    d.n_blades = 2;
+    d.radius_m = 1.0f;
+    d.root_cutout_m = (qp_real)R0;
+    d.n_stations = NST;
+    d.n_segments = 1;
+    d.segment_end_r[0] = 1.0f;
+    d.airfoil[0] = linear_table();
+    d.chord_m.n = NST;
+    d.twist_deg.n = NST;
+    for (int i = 0; i < NST; i++) d.chord_m.r[i] = d.twist_deg.r[i] = (qp_real)station_r(i);
+    return d;
+}
+
+static qp_hover_op analytic_op(void)
+{
+    qp_hover_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = 600.0f;
+    op.tip_loss = false;
+    op.root_loss = false;
+    qp_diag d;
+    CHECK(qp_atmosphere_isa(0, 0, &op.air, &d) == QP_OK);
+    return op;
+}
+
+static void test_ideal_twist(void)
+{
+    qp_rotor_def def = analytic_def();
+    const double th_tip = 4.0 * D2R;
+    for (int i = 0; i < NST; i++) {
+        def.chord_m.v[i] = 0.06f;
+        def.twist_deg.v[i] = (qp_real)(th_tip / station_r(i) / D2R);
+    }
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
+    qp_hover_op op = analytic_op();
+    qp_hover_ws ws;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    qp_hover_result r;
+    static qp_hover_stations st;
+    CHECK(qp_hover_solve(&rot, &op, 0.0f, &ws, &r, &st, &d) == QP_OK);
+    /* The closed form drops U^2 = r^2 + lambda^2 -> r^2 and cos(phi) -> 1; the solver keeps
+     * them, which loads the root annuli by about phi^2/2 (1.4 % at r = 0.21 here) and so raises
+     * lambda there by half that. Tolerance: 0.5 % outboard of r = 0.3, 1 % at the root. */
+    double lmin = 1, lmax = 0, amin = 1, amax = 0;
+    for (int i = 0; i < NST; i++) {
+        lmin = fmin(lmin, st.lambda[i]);
+        lmax = fmax(lmax, st.lambda[i]);
+        if (st.r[i] >= 0.3) {
+            amin = fmin(amin, st.lambda[i]);
+            amax = fmax(amax, st.lambda[i]);
+        }
+    }
+    printf("  ideal twist: lambda %.6f .. %.6f (r >= 0.3: %.6f .. %.6f)\n", lmin, lmax, amin, amax);
+    CHECK(amax / amin - 1.0 < 0.005);
+    CHECK(lmax / lmin - 1.0 < 0.01);
+    double cpi_ideal = pow(r.ct, 1.5) / (sqrt(2.0) * sqrt(1.0 - R0 * R0));
+    CHECK_REL(r.cpi, cpi_ideal, 0.005);
+}
+
+static void test_profile_power_rectangular(void)
+{
+    qp_rotor_def def = analytic_def();
+    for (int i = 0; i < NST; i++) {
+        def.chord_m.v[i] = 0.06f;
+        def.twist_deg.v[i] = 0.0f;
+    }
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
+    qp_hover_op op = analytic_op();
+    qp_hover_ws ws;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    qp_hover_result r;
+    CHECK(qp_hover_solve(&rot, &op, (qp_real)(6.0 * D2R), &ws, &r, NULL, &d) == QP_OK);
+    double sigma = 2 * 0.06 / PI;
+    CHECK_REL(r.cpo, sigma * CD0 * (1 - pow(R0, 4)) / 8.0, 0.005);
+}
+
+/* Optimum hovering rotor: theta = alpha1 + phi(r), chord from the exact annulus balance with
+ * uniform lambda, so the solver must return uniform lambda and alpha; the small-angle design
+ * (theta = alpha1 + lambda/r, sigma = sigma_tip/r) is then within 0.5 % outboard of r = 0.5. */
+static void test_optimum_rotor(void)
+{
+    const double a1 = 5.0 * D2R, ct = 0.006, lam = sqrt(ct / (2 * (1 - R0 * R0)));
+    for (int variant = 0; variant < 2; variant++) {
+        qp_rotor_def def = analytic_def();
+        for (int i = 0; i < NST; i++) {
+            double r = station_r(i), phi = atan(lam / r), sigma;
+            if (variant == 0) {
+                double cfz = A_LIFT * a1 * cos(phi) - CD0 * sin(phi);
+                sigma = 8 * lam * lam * r / (cfz * (r * r + lam * lam));
+                def.twist_deg.v[i] = (qp_real)((a1 + phi) / D2R);
+            } else {
+                sigma = 8 * lam * lam / (A_LIFT * a1 * r);
+                def.twist_deg.v[i] = (qp_real)((a1 + lam / r) / D2R);
+            }
+            def.chord_m.v[i] = (qp_real)(sigma * PI / 2.0);
+        }
+        qp_rotor rot;
+        qp_diag d = {0};
+        CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
+        qp_hover_op op = analytic_op();
+        qp_hover_ws ws;
+        CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+        qp_hover_result r;
+        static qp_hover_stations st;
+        CHECK(qp_hover_solve(&rot, &op, 0.0f, &ws, &r, &st, &d) == QP_OK);
+        double worst_l = 0, worst_a = 0;
+        for (int i = 0; i < NST; i++) {
+            if (variant == 1 && st.r[i] < 0.5) continue;
+            worst_l = fmax(worst_l, fabs(st.lambda[i] / lam - 1));
+            worst_a = fmax(worst_a, fabs(st.alpha_rad[i] / a1 - 1));
+        }
+        double tol = variant == 0 ? 2e-4 : 0.005;
+        CHECK(worst_l < tol);
+        CHECK(worst_a < tol);
+        if (variant == 0) {
+            CHECK_REL(r.ct, ct, 0.002);
+            CHECK_REL(r.cpi, pow(r.ct, 1.5) / (sqrt(2.0) * sqrt(1 - R0 * R0)), 0.002);
+        }
+    }
+}
+
+static int finite_result(const qp_hover_result *r)
+{
+    return isfinite(r->thrust_n) && isfinite(r->power_w) && isfinite(r->torque_nm) && isfinite(r->ct) &&
+           isfinite(r->cp) && isfinite(r->cpi) && isfinite(r->cpo) && isfinite(r->fm) &&
+           isfinite(r->collective_rad) && isfinite(r->tip_mach) && isfinite(r->root_pitching_moment_nm);
+}
+
+static void test_stall_and_states(void)
+{
+    rotor_file rf = baseline();
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+    qp_hover_ws ws;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    qp_hover_result r, r2;
+    qp_status s = qp_hover_trim(&rot, &rf.op, 2000.0f, &ws, &r, NULL, &d);
+    CHECK(s > 0 && (s & QP_WARN_STALL));
+    CHECK(finite_result(&r) && r.thrust_n < 2000 && r.thrust_n > 200);
+    for (int k = -1; k <= 1; k += 2) {
+        CHECK(qp_hover_solve(&rot, &rf.op, r.collective_rad + (qp_real)(k * 0.5 * D2R), &ws, &r2, NULL, &d) >= 0);
+        printf("  stall: max %.2f N at %.3f deg, %.2f N at %+.1f deg\n", (double)r.thrust_n, r.collective_rad / D2R, (double)r2.thrust_n, k * 0.5);
+        CHECK(r2.thrust_n <= r.thrust_n * 1.0005);
+    }
+    /* vortex-ring region flagged; fast descent (windmill brake) not */
+    qp_hover_op op = rf.op;
+    op.climb_speed_m_s = -1.0f;
+    s = qp_hover_trim(&rot, &op, 82.42f, &ws, &r, NULL, &d);
+    CHECK(s > 0 && (s & QP_WARN_VORTEX_RING));
+    CHECK(finite_result(&r));
+    op.climb_speed_m_s = -25.0f;
+    s = qp_hover_trim(&rot, &op, 82.42f, &ws, &r, NULL, &d);
+    CHECK(s >= 0 && !(s & QP_WARN_VORTEX_RING));
+    CHECK(finite_result(&r));
+    /* climb costs power */
+    qp_hover_result h, c;
+    op.climb_speed_m_s = 0.0f;
+    CHECK(qp_hover_trim(&rot, &op, 82.42f, &ws, &h, NULL, &d) == QP_OK);
+    op.climb_speed_m_s = 2.0f;
+    CHECK(qp_hover_trim(&rot, &op, 82.42f, &ws, &c, NULL, &d) == QP_OK);
+    CHECK(c.power_w > h.power_w + 0.5 * 82.42 * 2.0);
+    /* no lift: defined answer */
+    s = qp_hover_solve(&rot, &rf.op, (qp_real)(-8.0 * D2R), &ws, &r, NULL, &d);
+    CHECK(s > 0 && (s & QP_WARN_NO_LIFT));
+    CHECK(finite_result(&r) && r.thrust_n < 0);
+}
+
+static void test_robustness(void)
+{
+    const float bad[6] = {NAN, INFINITY, -INFINITY, 0.0f, -1.0f, 1e30f};
+    rotor_file rf = baseline();
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+    qp_hover_ws ws;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    int failures = 0;
+    for (int field = 0; field < 7; field++)
+        for (int k = 0; k < 6; k++) {
+            qp_hover_op op = rf.op;
+            qp_real thrust = 82.42f;
+            switch (field) {
+            case 0: op.rotor_speed_rpm = bad[k]; break;
+            case 1: op.climb_speed_m_s = bad[k]; break;
+            case 2: op.air.density_kg_m3 = bad[k]; break;
+            case 3: op.air.viscosity_pa_s = bad[k]; break;
+            case 4: op.air.speed_of_sound_m_s = bad[k]; break;
+            case 5: thrust = bad[k]; break;
+            default: op.aero.compressibility = (qp_compressibility)(k + 3); break;
+            }
+            qp_hover_result r;
+            memset(&r, 0x7f, sizeof r);
+            d.field = NULL;
+            qp_status s = qp_hover_trim(&rot, &op, thrust, &ws, &r, NULL, &d);
+            if (QP_IS_ERROR(s)) {
+                if (d.field == NULL) failures++;
+            } else if (!finite_result(&r)) {
+                failures++;
+            }
+        }
+    CHECK(failures == 0);
+    /* collective through the fixed solve */
+    for (int k = 0; k < 6; k++) {
+        qp_hover_result r;
+        qp_status s = qp_hover_solve(&rot, &rf.op, bad[k], &ws, &r, NULL, &d);
+        CHECK((QP_IS_ERROR(s) && d.field != NULL) || finite_result(&r));
+    }
+    /* rotor definition fields */
+    failures = 0;
+    for (int field = 0; field < 6; field++)
+        for (int k = 0; k < 6; k++) {
+            qp_rotor_def def = rf.def;
+            switch (field) {
+            case 0: def.radius_m = bad[k]; break;
+            case 1: def.root_cutout_m = bad[k]; break;
+            case 2: def.chord_m.v[0] = bad[k]; break;
+            case 3: def.twist_deg.v[0] = bad[k]; break;
+            case 4: def.n_stations = (uint8_t)(k * 60); break;
+            default: def.segment_end_r[0] = bad[k]; break;
+            }
+            qp_rotor r2;
+            d.field = NULL;
+            qp_status s = qp_rotor_init(&def, &r2, &d);
+            if (QP_IS_ERROR(s) && d.field == NULL) failures++;
+            if (!QP_IS_ERROR(s)) {
+                qp_hover_result r;
+                qp_hover_ws w2;
+                CHECK(qp_hover_ws_reset(&w2) == QP_OK);
+                s = qp_hover_trim(&r2, &rf.op, 82.42f, &w2, &r, NULL, &d);
+                if (!QP_IS_ERROR(s) && !finite_result(&r)) failures++;
+            }
+        }
+    CHECK(failures == 0);
+    CHECK(qp_hover_trim(NULL, &rf.op, 82.42f, &ws, NULL, NULL, &d) == QP_ERR_NULL);
+}
+
+static void test_rotor_file_errors(void)
+{
+    rotor_file rf;
+    char err[200];
+    CHECK(rotor_file_parse("[rotor]\nblades = 2\nradius_m = abc\n", "t.ini", &rf, err, sizeof err) != 0);
+    CHECK(strstr(err, "t.ini:3") != NULL && strstr(err, "radius_m") != NULL);
+    CHECK(rotor_file_parse("[rotor]\nblades = 2\n[bogus]\n", "t.ini", &rf, err, sizeof err) != 0);
+    CHECK(strstr(err, "t.ini:3") != NULL);
+    CHECK(rotor_file_parse("[rotor]\nblades = 2\nradius_m = 1\nrotor_speed_rpm = 900\n[blade]\nairfoil = nope\n",
+                           "t.ini", &rf, err, sizeof err) != 0);
+    CHECK(strstr(err, "t.ini:6") != NULL && strstr(err, "nope") != NULL);
+    CHECK(rotor_file_parse("[rotor]\nblades = 2\nradius_m = 1\nrotor_speed_rpm = 900\n[blade]\nairfoil = naca0012\n"
+                           "chord_m = 0.05 # comment\ntaper_ratio = 3\ntaper_start_r = 0.75\n",
+                           "t.ini", &rf, err, sizeof err) == 0);
+    CHECK(rf.def.chord_m.n == 2);
+    CHECK_NEAR(rf.def.chord_m.v[1], 0.05 / 3, 1e-6);
+    /* write and read back */
+    rotor_file b = baseline(), c;
+    FILE *f = tmpfile();
+    CHECK(rotor_file_write(f, &b, "round trip") == 0);
+    long n = ftell(f);
+    rewind(f);
+    static char buf[8192];
+    size_t got = fread(buf, 1, sizeof buf - 1, f);
+    buf[got] = 0;
+    fclose(f);
+    CHECK((long)got == n);
+    CHECK(rotor_file_parse(buf, "rt.ini", &c, err, sizeof err) == 0);
+    CHECK(c.def.chord_m.v[0] == b.def.chord_m.v[0] && c.op.rotor_speed_rpm == b.op.rotor_speed_rpm);
+    CHECK(c.op.air.density_kg_m3 == b.op.air.density_kg_m3);
+}
+
+int main(void)
+{
+    QT_RUN(test_isa);
+    QT_RUN(test_baseline_reference);
+    QT_RUN(test_ideal_twist);
+    QT_RUN(test_profile_power_rectangular);
+    QT_RUN(test_optimum_rotor);
+    QT_RUN(test_stall_and_states);
+    QT_RUN(test_robustness);
+    QT_RUN(test_rotor_file_errors);
+    return qt_done();
+}
