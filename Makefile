@@ -71,7 +71,10 @@ test-variant: $(TEST_BIN) $(BUILD)/qoptr
 test:
 	@$(MAKE) --no-print-directory BUILD=build REAL=float test-variant
 	@$(MAKE) --no-print-directory BUILD=build/double REAL=double test-variant
-	@cat build/results build/double/results | awk '{p+=$$1; f+=$$3} END {printf "%d passed, %d failed\n", p, f; exit (f > 0)}'
+	@echo "== tests/cross_build.sh"
+	@sh tests/cross_build.sh | tee build/cross.log | grep -v "passed, .* failed$$" || true
+	@tail -n 1 build/cross.log > build/cross_results
+	@cat build/results build/double/results build/cross_results | awk '{p+=$$1; f+=$$3} END {printf "%d passed, %d failed\n", p, f; exit (f > 0)}'
 
 run: $(BUILD)/qoptr
 	@echo "== NACA 0012 at Re 200,000 (table summary)"

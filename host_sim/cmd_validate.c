@@ -90,7 +90,7 @@ int cmd_validate_kh(int argc, char **argv)
     cli_init(&a, argc, argv, used);
     const char *data = cli_get(&a, "--data");
     const char *plot = cli_get(&a, "--plot");
-    bool md = cli_flag(&a, "--markdown");
+    bool md = cli_flag(&a, "--markdown"), csv = cli_flag(&a, "--csv");
     bool tip = !cli_flag(&a, "--no-tip-loss"), root = !cli_flag(&a, "--no-root-loss");
     if (!cli_all_used(&a)) return CLI_USAGE;
     if (!data) data = "../shared/validation/knight_hefner_tn626.csv";
@@ -100,6 +100,14 @@ int cmd_validate_kh(int argc, char **argv)
     if (kh_compute(data, tip, root, rows, &n, err, sizeof err)) {
         fprintf(stderr, "qoptr: --data: %s\n", err);
         return CLI_USAGE;
+    }
+    if (csv) {
+        printf("blades,theta_deg,ct_meas,ct_pred,cp_meas,cp_pred,fm_meas,fm_pred,status_ct,status_cp\n");
+        for (int i = 0; i < n; i++)
+            printf("%d,%.1f,%.7g,%.7g,%.7g,%.7g,%.6f,%.6f,%d,%d\n", rows[i].blades, rows[i].theta_deg, rows[i].ct_meas,
+                   rows[i].ct_pred, rows[i].cp_meas, rows[i].cp_pred, rows[i].fm_meas, rows[i].fm_pred,
+                   rows[i].st_ct, rows[i].st_cp);
+        return 0;
     }
     if (md) {
         printf("| blades | theta (deg) | CT meas | CT pred | CT err | CP meas | CP pred at meas. CT | CP err | FM meas | FM pred |\n");

@@ -13,7 +13,7 @@ static void usage(FILE *f)
             "  hover       --rotor FILE (--thrust-n T | --collective-deg TH) [--rpm N] [--climb-mps V]\n"
             "              [--no-tip-loss] [--no-root-loss] [--compressibility none|pg|kaplan] [--json]\n"
             "              [--csv STATIONS.csv] [--sweep-thrust-n A:B:N [--plot F.svg]] [--plot-radial F.svg]\n"
-            "  validate-kh [--data knight_hefner_tn626.csv] [--markdown] [--plot F.svg]\n"
+            "  validate-kh [--data knight_hefner_tn626.csv] [--markdown|--csv] [--plot F.svg]\n"
             "  optimize    --rotor FILE --spec FILE [--json] [--out FILE.ini] [--plot PREFIX] [--quiet]\n");
 }
 

@@ -21,7 +21,7 @@ void opt_spec_defaults(opt_spec *s)
 {
     memset(s, 0, sizeof *s);
     s->thrust_n = 82.42;
-    s->bezier = true;
+    s->interp = QP_SHAPE_BEZIER;
     s->n_ctrl = 4;
     s->ctrl_r[0] = 0.15;
     s->ctrl_r[1] = 0.45;
@@ -34,6 +34,8 @@ void opt_spec_defaults(opt_spec *s)
     s->sigma_max = 0.12;
     s->pitch_rel_min_deg = -20;
     s->pitch_rel_max_deg = 40;
+    s->chord_abs_min_m = 0.01;
+    s->chord_abs_max_m = 0.2;
     s->chord_rel_min = 0.3;
     s->chord_rel_max = 3.0;
     s->chord_max_m = 0.08;
@@ -101,6 +103,8 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
                     {"pitch_rel_max_deg", &s->pitch_rel_max_deg},
                     {"chord_rel_min", &s->chord_rel_min},
                     {"chord_rel_max", &s->chord_rel_max},
+                    {"chord_abs_min_m", &s->chord_abs_min_m},
+                    {"chord_abs_max_m", &s->chord_abs_max_m},
                     {"chord_max_m", &s->chord_max_m},
                     {"chord_min_inboard_m", &s->chord_min_inboard_m},
                     {"chord_min_outboard_m", &s->chord_min_outboard_m},
@@ -122,8 +126,9 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
             else if (k[0] == 's') s->starts = (int)x;
             else s->max_evals = (int)x;
         } else if (!strcmp(k, "interpolation")) {
-            if (!strcmp(v, "bezier")) s->bezier = true;
-            else if (!strcmp(v, "linear")) s->bezier = false;
+            if (!strcmp(v, "bezier")) s->interp = QP_SHAPE_BEZIER;
+            else if (!strcmp(v, "pchip")) s->interp = QP_SHAPE_PCHIP;
+            else if (!strcmp(v, "linear")) s->interp = QP_SHAPE_LINEAR;
             else bad = 1;
         } else if (!strcmp(k, "control_r")) {
             s->n_ctrl = 0;
@@ -138,7 +143,7 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
                 s->n_ctrl++;
             }
         } else if (!strcmp(k, "variables")) {
-            s->var_rpm = s->var_sigma = s->var_pitch = s->var_chord = false;
+            s->var_rpm = s->var_sigma = s->var_pitch = s->var_chord = s->var_chord_abs = false;
             for (char *t = strtok(v, ","); t; t = strtok(NULL, ",")) {
                 while (*t == ' ') t++;
                 char *e = t + strlen(t);
@@ -147,6 +152,7 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
                 else if (!strcmp(t, "sigma_e")) s->var_sigma = true;
                 else if (!strcmp(t, "pitch")) s->var_pitch = true;
                 else if (!strcmp(t, "chord")) s->var_chord = true;
+                else if (!strcmp(t, "chord_m")) s->var_chord_abs = true;
                 else bad = 1;
             }
         } else if (!strcmp(k, "airfoils")) {
@@ -200,7 +206,11 @@ int opt_spec_check(const opt_spec *s, const rotor_file *b, char *err, size_t n)
         if (!(s->ctrl_r[i] >= 0 && s->ctrl_r[i] < 1) || (i && !(s->ctrl_r[i] > s->ctrl_r[i - 1])))
             BAD("control_r: ascending values in [0, 1)");
     if (s->starts < 1) BAD("starts must be >= 1");
-    if (!s->var_rpm && !s->var_sigma && !s->var_pitch && !s->var_chord && !s->n_airfoils)
+    if (s->var_chord_abs && (s->var_chord || s->var_sigma))
+        BAD("variables: chord_m (absolute chords) replaces sigma_e and chord; give one form");
+    if (s->var_chord_abs && !(s->chord_abs_min_m > 0 && s->chord_abs_max_m >= s->chord_abs_min_m))
+        BAD("chord_abs_min_m/chord_abs_max_m");
+    if (!s->var_rpm && !s->var_sigma && !s->var_pitch && !s->var_chord && !s->var_chord_abs && !s->n_airfoils)
         BAD("variables: nothing to optimize");
     if (s->two_segments && s->n_airfoils < 1) BAD("two_segments needs an airfoils list");
     if (s->two_segments && !(s->transition_min_r < s->transition_max_r)) BAD("transition_min_r >= transition_max_r");
@@ -213,11 +223,12 @@ int opt_spec_check(const opt_spec *s, const rotor_file *b, char *err, size_t n)
 typedef struct {
     const opt_spec *s;
     const rotor_file *base;
-    int nv, i_rpm, i_sig, i_pitch, i_chord, i_tr;
+    int nv, i_rpm, i_sig, i_pitch, i_chord, i_tr, i_cabs;
     const qp_airfoil_table *af_in, *af_out;
     double lo[OPT_MAX_VARS], hi[OPT_MAX_VARS], step0[OPT_MAX_VARS];
     qp_hover_ws ws;
     int evals;
+    unsigned seed;
 } prob;
 
 static void shapes(const prob *p, const double *x, rotor_file *rf)
@@ -227,7 +238,7 @@ static void shapes(const prob *p, const double *x, rotor_file *rf)
     int nc = s->n_ctrl;
     /* pitch: control values relative to the tip, tip value 0 (the collective sets the tip) */
     if (p->i_pitch >= 0) {
-        d->twist_deg.kind = s->bezier ? QP_SHAPE_BEZIER : QP_SHAPE_LINEAR;
+        d->twist_deg.kind = (qp_shape_kind)s->interp;
         d->twist_deg.n = (uint8_t)(nc + 1);
         for (int i = 0; i < nc; i++) {
             d->twist_deg.r[i] = (qp_real)s->ctrl_r[i];
@@ -236,10 +247,17 @@ static void shapes(const prob *p, const double *x, rotor_file *rf)
         d->twist_deg.r[nc] = 1.0f;
         d->twist_deg.v[nc] = 0.0f;
     }
-    if (p->i_chord >= 0 || p->i_sig >= 0) {
+    if (p->i_cabs >= 0) {
+        d->chord_m.kind = (qp_shape_kind)s->interp;
+        d->chord_m.n = (uint8_t)(nc + 1);
+        for (int i = 0; i <= nc; i++) {
+            d->chord_m.r[i] = (qp_real)(i < nc ? s->ctrl_r[i] : 1.0);
+            d->chord_m.v[i] = (qp_real)x[p->i_cabs + i];
+        }
+    } else if (p->i_chord >= 0 || p->i_sig >= 0) {
         qp_shape rel;
         memset(&rel, 0, sizeof rel);
-        rel.kind = s->bezier ? QP_SHAPE_BEZIER : QP_SHAPE_LINEAR;
+        rel.kind = (qp_shape_kind)s->interp;
         if (p->i_chord >= 0) {
             rel.n = (uint8_t)(nc + 1);
             for (int i = 0; i < nc; i++) {
@@ -288,18 +306,38 @@ static void shapes(const prob *p, const double *x, rotor_file *rf)
     }
 }
 
-/* Largest constraint violation (m) of the chord distribution, sampled on 401 points. */
+/* Largest constraint violation (m) of the chord distribution, sampled on 801 points, with a
+ * margin of 1e-5 m so the curve between samples stays feasible too. */
+#define CHORD_MARGIN 1e-5
 static double chord_violation(const opt_spec *s, const qp_rotor_def *d, double *slack_max, double *slack_min)
 {
     double r0 = d->root_cutout_m / d->radius_m, viol = 0;
     *slack_max = 1e9;
     *slack_min = 1e9;
-    for (int k = 0; k <= 400; k++) {
-        double r = r0 + (1 - r0) * k / 400.0;
+    const qp_shape *sh = &d->chord_m;
+    for (int k = 0; k <= 800; k++) {
+        double r = r0 + (1 - r0) * k / 800.0;
         qp_real c;
-        if (qp_shape_eval(&d->chord_m, (qp_real)r, &c) != QP_OK) return 1e9;
+        if (sh->kind == QP_SHAPE_BEZIER && sh->n > 1) {
+            /* sample the curve by its parameter (no inversion): r(t), c(t) by de Casteljau */
+            double t = k / 800.0, wr[QP_MAX_SHAPE_POINTS], wc[QP_MAX_SHAPE_POINTS];
+            for (int i = 0; i < sh->n; i++) {
+                wr[i] = sh->r[i];
+                wc[i] = sh->v[i];
+            }
+            for (int m = sh->n - 1; m > 0; m--)
+                for (int i = 0; i < m; i++) {
+                    wr[i] += t * (wr[i + 1] - wr[i]);
+                    wc[i] += t * (wc[i + 1] - wc[i]);
+                }
+            r = wr[0];
+            c = (qp_real)wc[0];
+            if (r < r0) continue; /* the part of the curve inboard of the blade root */
+        } else if (qp_shape_eval(sh, (qp_real)r, &c) != QP_OK) {
+            return 1e9;
+        }
         double cmin = r < s->chord_split_r ? s->chord_min_inboard_m : s->chord_min_outboard_m;
-        viol = fmax(viol, fmax((double)c - s->chord_max_m, cmin - (double)c));
+        viol = fmax(viol, fmax((double)c - (s->chord_max_m - CHORD_MARGIN), cmin + CHORD_MARGIN - (double)c));
         *slack_max = fmin(*slack_max, s->chord_max_m - (double)c);
         *slack_min = fmin(*slack_min, (double)c - cmin);
     }
@@ -334,7 +372,23 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Hooke-Jeeves: exploratory coordinate moves, pattern moves, step halving. */
+/* Deterministic pseudo-random unit vector (LCG), for the rotated poll directions. */
+static void pseudo_random_unit(unsigned *state, int n, double *v)
+{
+    double norm = 0;
+    for (int i = 0; i < n; i++) {
+        *state = *state * 1664525u + 1013904223u;
+        v[i] = ((double)(*state >> 8) / 16777216.0) - 0.5;
+        norm += v[i] * v[i];
+    }
+    norm = sqrt(norm);
+    for (int i = 0; i < n; i++) v[i] = norm > 0 ? v[i] / norm : (i == 0);
+}
+
+/* Hooke-Jeeves: exploratory coordinate moves, pattern moves, step halving. When the coordinate
+ * poll fails, the columns of a Householder reflection I - 2 v v^T (v pseudo-random, fixed seed)
+ * are polled too, scaled per variable: on a curved constraint boundary (chord at its minimum
+ * while solidity and chord ratios trade) a coordinate-only search would stall. */
 static double hooke_jeeves(prob *p, double *x, int max_evals, int *iters, int start, int nstarts, double t0)
 {
     double step[OPT_MAX_VARS], f = objective(p, x, NULL);
@@ -356,6 +410,22 @@ static double hooke_jeeves(prob *p, double *x, int max_evals, int *iters, int st
                 }
                 xn[i] = save;
             }
+        }
+        if (!(fn < f)) {
+            double v[OPT_MAX_VARS];
+            pseudo_random_unit(&p->seed, p->nv, v);
+            for (int j = 0; j < p->nv && !(fn < f); j++)
+                for (int sgn = 1; sgn >= -1; sgn -= 2) {
+                    double xt[OPT_MAX_VARS];
+                    for (int i = 0; i < p->nv; i++)
+                        xt[i] = x[i] + sgn * step[i] * ((i == j ? 1.0 : 0.0) - 2.0 * v[i] * v[j]);
+                    double ft = objective(p, xt, NULL);
+                    if (ft < fn) {
+                        memcpy(xn, xt, sizeof xn);
+                        fn = ft;
+                        break;
+                    }
+                }
         }
         if (fn < f) {
             /* pattern move along the improvement, accepted if it helps */
@@ -398,7 +468,8 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
     memset(&p, 0, sizeof p);
     p.s = s;
     p.base = base;
-    p.i_rpm = p.i_sig = p.i_pitch = p.i_chord = p.i_tr = -1;
+    p.seed = 12345u;
+    p.i_rpm = p.i_sig = p.i_pitch = p.i_chord = p.i_tr = p.i_cabs = -1;
     int nv = 0;
     if (s->var_rpm) {
         p.i_rpm = nv;
@@ -426,6 +497,14 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
             p.lo[nv] = s->chord_rel_min;
             p.hi[nv] = s->chord_rel_max;
             p.step0[nv++] = 0.1;
+        }
+    }
+    if (s->var_chord_abs) {
+        p.i_cabs = nv;
+        for (int i = 0; i <= s->n_ctrl; i++) {
+            p.lo[nv] = s->chord_abs_min_m;
+            p.hi[nv] = s->chord_abs_max_m;
+            p.step0[nv++] = 0.004;
         }
     }
     if (s->two_segments) {
@@ -466,6 +545,11 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
                 if (p.i_chord >= 0) x[p.i_chord + i] = fmin(fmax(1.0, s->chord_rel_min), s->chord_rel_max);
             }
             if (p.i_tr >= 0) x[p.i_tr] = 0.5 * (s->transition_min_r + s->transition_max_r);
+            if (p.i_cabs >= 0) {
+                double cmin = fmax(s->chord_min_inboard_m, s->chord_min_outboard_m);
+                double c = fmin(fmax(base_rot.chord_m[base_rot.n / 2], cmin + 0.002), s->chord_max_m - 0.002);
+                for (int i = 0; i <= s->n_ctrl; i++) x[p.i_cabs + i] = fmin(fmax(c, s->chord_abs_min_m), s->chord_abs_max_m);
+            }
             if (!isfinite(objective(&p, x, NULL)) && p.i_sig >= 0) {
                 /* make the rectangular start feasible: solidity of a mid-range chord */
                 double cmin = fmax(s->chord_min_inboard_m, s->chord_min_outboard_m);
@@ -519,8 +603,8 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
 #define ACT(name) w += (size_t)snprintf(out->active + w, sizeof out->active - w, "%s%s", w ? "," : "", name)
     double smax, smin;
     chord_violation(s, &out->design.def, &smax, &smin);
-    if (smax < 1e-4) ACT("chord_max");
-    if (smin < 1e-4) ACT("chord_min");
+    if (smax < 2e-4) ACT("chord_max");
+    if (smin < 2e-4) ACT("chord_min");
     if (p.i_rpm >= 0 && xbest[p.i_rpm] - s->rpm_min < 1.0) ACT("rpm_min");
     if (p.i_rpm >= 0 && s->rpm_max - xbest[p.i_rpm] < 1.0) ACT("rpm_max");
     if (p.i_sig >= 0 && (xbest[p.i_sig] - s->sigma_min < 1e-5 || s->sigma_max - xbest[p.i_sig] < 1e-5)) ACT("sigma_e_bound");

@@ -11,10 +11,12 @@
 
 typedef struct {
     double thrust_n;
-    bool bezier;                    /* else piecewise linear through the control values */
+    int interp;                     /* qp_shape_kind: QP_SHAPE_BEZIER, QP_SHAPE_PCHIP or QP_SHAPE_LINEAR */
     int n_ctrl;
     double ctrl_r[OPT_MAX_CTRL];    /* control stations; values are relative to the tip (r = 1) */
     bool var_rpm, var_sigma, var_pitch, var_chord;
+    bool var_chord_abs;             /* chord as absolute values at the control stations and tip */
+    double chord_abs_min_m, chord_abs_max_m;
     double rpm_min, rpm_max, sigma_min, sigma_max;
     double pitch_rel_min_deg, pitch_rel_max_deg, chord_rel_min, chord_rel_max;
     double chord_max_m, chord_min_inboard_m, chord_min_outboard_m, chord_split_r;

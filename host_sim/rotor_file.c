@@ -55,7 +55,8 @@ typedef struct {
     double chord[MAXV], chord_r[MAXV], twist[MAXV], twist_r[MAXV], seg_end[QP_MAX_AIRFOIL_SEGMENTS];
     int n_chord, n_chord_r, n_twist, n_twist_r, n_seg_end, n_airfoils;
     double sigma_e, taper_ratio, taper_start_r, diameter, radius;
-    bool have_sigma_e, have_taper, bezier_chord, bezier_twist;
+    bool have_sigma_e, have_taper;
+    int kind_chord, kind_twist;
     double rho, mu, a;
     bool have_rho, have_mu, have_a, have_alt, have_dt;
     int chord_line, twist_line;
@@ -150,12 +151,13 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
             } else if (!strcmp(key, "chord_r")) {
                 if (parse_list(&p, key, val, r.chord_r, MAXV, &r.n_chord_r)) return -1;
             } else if (!strcmp(key, "chord_shape") || !strcmp(key, "twist_shape")) {
-                bool bz;
-                if (!strcmp(val, "bezier")) bz = true;
-                else if (!strcmp(val, "linear")) bz = false;
-                else return perr(&p, "expected linear or bezier", key);
-                if (key[0] == 'c') r.bezier_chord = bz;
-                else r.bezier_twist = bz;
+                int kind;
+                if (!strcmp(val, "bezier")) kind = QP_SHAPE_BEZIER;
+                else if (!strcmp(val, "linear")) kind = QP_SHAPE_LINEAR;
+                else if (!strcmp(val, "pchip")) kind = QP_SHAPE_PCHIP;
+                else return perr(&p, "expected linear, bezier or pchip", key);
+                if (key[0] == 'c') r.kind_chord = kind;
+                else r.kind_twist = kind;
             } else if (!strcmp(key, "twist_deg")) {
                 if (parse_list(&p, key, val, r.twist, MAXV, &r.n_twist)) return -1;
                 r.twist_line = p.line;
@@ -204,7 +206,7 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
     double r0 = o.def.root_cutout_m / R;
     /* chord */
     qp_shape *cs = &o.def.chord_m;
-    cs->kind = r.bezier_chord ? QP_SHAPE_BEZIER : QP_SHAPE_LINEAR;
+    cs->kind = (qp_shape_kind)r.kind_chord;
     if (r.have_sigma_e && r.n_chord) return perr(&p, "give chord_m or solidity_equivalent, not both", "[blade]");
     if (r.have_sigma_e) {
         if (!(r.sigma_e > 0 && r.sigma_e < 1)) return perr(&p, "must be in (0, 1)", "[blade] solidity_equivalent");
@@ -252,7 +254,7 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
     }
     /* twist */
     qp_shape *ts = &o.def.twist_deg;
-    ts->kind = r.bezier_twist ? QP_SHAPE_BEZIER : QP_SHAPE_LINEAR;
+    ts->kind = (qp_shape_kind)r.kind_twist;
     if (r.n_twist == 0) {
         ts->n = 1;
         ts->v[0] = 0;
@@ -305,10 +307,17 @@ int rotor_file_load(const char *path, rotor_file *rf, char *err, size_t errlen)
     return rotor_file_parse(buf, path, rf, err, errlen);
 }
 
+/* Digits that make a qp_real round-trip exactly through text. */
+#ifdef QP_REAL_DOUBLE
+#define RT "%.17g"
+#else
+#define RT "%.9g"
+#endif
+
 static void write_list(FILE *f, const char *key, const qp_real *v, int n)
 {
     fprintf(f, "%s = ", key);
-    for (int i = 0; i < n; i++) fprintf(f, "%s%.9g", i ? ", " : "", (double)v[i]);
+    for (int i = 0; i < n; i++) fprintf(f, "%s" RT, i ? ", " : "", (double)v[i]);
     fputc('\n', f);
 }
 
@@ -318,7 +327,7 @@ int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment)
     if (comment) fprintf(f, "# %s\n", comment);
     fprintf(f, "[rotor]\n");
     if (rf->name[0]) fprintf(f, "name = %s\n", rf->name);
-    fprintf(f, "blades = %d\nradius_m = %.9g\nroot_cutout_m = %.9g\nrotor_speed_rpm = %.9g\nstations = %d\n",
+    fprintf(f, "blades = %d\nradius_m = " RT "\nroot_cutout_m = " RT "\nrotor_speed_rpm = " RT "\nstations = %d\n",
             d->n_blades, (double)d->radius_m, (double)d->root_cutout_m, (double)rf->op.rotor_speed_rpm,
             d->n_stations);
     fprintf(f, "tip_clustered = %s\n\n[blade]\nairfoil = ", d->tip_clustered ? "true" : "false");
@@ -328,18 +337,18 @@ int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment)
     const qp_shape *s[2] = {&d->chord_m, &d->twist_deg};
     const char *kv[2] = {"chord_m", "twist_deg"}, *kr[2] = {"chord_r", "twist_r"}, *ks[2] = {"chord_shape", "twist_shape"};
     for (int k = 0; k < 2; k++) {
-        fprintf(f, "%s = %s\n", ks[k], s[k]->kind == QP_SHAPE_BEZIER ? "bezier" : "linear");
+        fprintf(f, "%s = %s\n", ks[k], s[k]->kind == QP_SHAPE_BEZIER ? "bezier" : s[k]->kind == QP_SHAPE_PCHIP ? "pchip" : "linear");
         if (s[k]->n > 1) write_list(f, kr[k], s[k]->r, s[k]->n);
         write_list(f, kv[k], s[k]->v, s[k]->n);
     }
     fprintf(f, "\n[atmosphere]\n");
     if (rf->isa) fprintf(f, "altitude_m = %.9g\ntemperature_offset_k = %.9g\n", rf->altitude_m, rf->temperature_offset_k);
     else
-        fprintf(f, "density_kg_m3 = %.9g\nviscosity_pa_s = %.9g\nspeed_of_sound_m_s = %.9g\n",
+        fprintf(f, "density_kg_m3 = " RT "\nviscosity_pa_s = " RT "\nspeed_of_sound_m_s = " RT "\n",
                 (double)rf->op.air.density_kg_m3, (double)rf->op.air.viscosity_pa_s, (double)rf->op.air.speed_of_sound_m_s);
     const char *cn[3] = {"none", "pg", "kaplan"};
     fprintf(f, "\n[hover]\ntip_loss = %s\nroot_loss = %s\ncompressibility = %s\n", rf->op.tip_loss ? "true" : "false",
             rf->op.root_loss ? "true" : "false", cn[rf->op.aero.compressibility]);
-    if (rf->op.climb_speed_m_s != 0) fprintf(f, "climb_speed_m_s = %.9g\n", (double)rf->op.climb_speed_m_s);
+    if (rf->op.climb_speed_m_s != 0) fprintf(f, "climb_speed_m_s = " RT "\n", (double)rf->op.climb_speed_m_s);
     return ferror(f) ? -1 : 0;
 }

@@ -21,6 +21,9 @@ typedef struct {
     uint8_t n;
     bool warm;
     uint32_t evaluations; /**< annulus residual evaluations of the last call */
+    /* last trim, to start the next one from a secant step */
+    bool trim_warm;
+    qp_real trim_collective_rad, trim_ct, trim_slope;
 } qp_hover_ws;
 
 /** Integrated results (dimensional and non-dimensional on rho pi R^2 (Omega R)^2). */

@@ -6,7 +6,9 @@
 
 typedef enum {
     QP_SHAPE_LINEAR = 0, /**< piecewise linear through (r, v); constant beyond the end points */
-    QP_SHAPE_BEZIER = 1  /**< Bezier curve with control points (r, v), r ascending */
+    QP_SHAPE_BEZIER = 1, /**< Bezier curve with control points (r, v), r ascending (approximates them) */
+    QP_SHAPE_PCHIP = 2   /**< piecewise cubic Bezier through the points, monotone tangents
+                              (Fritsch-Carlson): no overshoot between points */
 } qp_shape_kind;
 
 /** A spanwise distribution v(r), r = y/R. */

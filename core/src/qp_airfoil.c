@@ -122,9 +122,12 @@ static void alpha_index(qp_real a_deg, unsigned *idx, qp_real *frac, qp_real *st
     *frac = qp_clamp(s - (qp_real)i, QP_C(0.0), QP_C(1.0));
 }
 
-/* Locate x on an ascending axis; returns lower index and weight, flags clamping. */
+/* Locate x on an ascending axis; returns lower index and weight, flags clamping. Values within
+ * 1e-6 of an end count as inside: the axes are stored as float, so a double build would
+ * otherwise warn at a grid point such as Re = 50000 exactly. */
 static bool axis_locate(const float *ax, unsigned n, qp_real x, unsigned *i0, qp_real *w)
 {
+    const qp_real tol = QP_C(1e-6);
     if (n == 1) {
         *i0 = 0;
         *w = QP_C(0.0);
@@ -133,12 +136,12 @@ static bool axis_locate(const float *ax, unsigned n, qp_real x, unsigned *i0, qp
     if (x <= (qp_real)ax[0]) {
         *i0 = 0;
         *w = QP_C(0.0);
-        return x < (qp_real)ax[0];
+        return x < (qp_real)ax[0] - tol;
     }
     if (x >= (qp_real)ax[n - 1]) {
         *i0 = n - 2;
         *w = QP_C(1.0);
-        return x > (qp_real)ax[n - 1];
+        return x > (qp_real)ax[n - 1] + tol;
     }
     unsigned i = 0;
     while (i + 2 < n && x >= (qp_real)ax[i + 1]) i++;

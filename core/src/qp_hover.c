@@ -267,6 +267,10 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
     next.n = rotor->n;
     next.warm = true;
     next.evaluations = evals;
+    next.trim_warm = ws->trim_warm;
+    next.trim_collective_rad = ws->trim_collective_rad;
+    next.trim_ct = ws->trim_ct;
+    next.trim_slope = ws->trim_slope;
     *ws = next;
     *out = o;
     return st;
@@ -290,6 +294,8 @@ typedef struct {
     qp_hover_ws *ws;
     qp_real ct_target;
     qp_hover_result res;
+    qp_real last_x;
+    qp_status last_st;
     unsigned solves;
     uint32_t evals;
 } trim_ctx;
@@ -298,11 +304,15 @@ static qp_status trim_fn(void *ctx, qp_real theta, qp_real *f)
 {
     trim_ctx *t = (trim_ctx *)ctx;
     qp_status s = solve(t->rotor, t->op, theta, t->ws, &t->res, NULL);
+    t->last_x = theta;
+    t->last_st = s;
     t->solves++;
     t->evals += t->ws->evaluations;
     if (QP_IS_ERROR(s)) return s;
     *f = t->res.ct - t->ct_target;
-    return s & ~QP_WARN_NOT_CONVERGED;
+    /* Warnings of intermediate iterates (e.g. an annulus without lift at a low trial pitch) do
+     * not describe the answer: only the final solve's status is reported. */
+    return QP_OK;
 }
 
 qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n,
@@ -321,7 +331,8 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     t.op = op;
     t.ws = ws;
     t.ct_target = thrust_n / (op->air.density_kg_m3 * area * vt * vt);
-    const qp_real th_min = QP_C(-10.0) * QP_DEG, th_max = QP_C(45.0) * QP_DEG;
+    /* Collective range searched: -25 deg covers fast descent (windmill brake state). */
+    const qp_real th_min = QP_C(-25.0) * QP_DEG, th_max = QP_C(45.0) * QP_DEG;
     const unsigned max_solves = QP_HOVER_MAX_TRIM_SOLVES;
     qp_real ftol = CT_RTOL * t.ct_target;
 
@@ -336,13 +347,21 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     /* Capped at 12 deg: an unreachable target must be approached from below so the march meets
      * the first thrust maximum (blade stall) rather than start on the post-stall branch. */
     x = qp_clamp(x, th_min, QP_C(12.0) * QP_DEG);
+    qp_real slope = sig * QP_C(5.7) / QP_C(6.0);
+    if (ws->trim_warm && ws->n == rotor->n && ws->trim_slope > QP_C(0.0) && qp_finite(ws->trim_slope)) {
+        /* secant step from the previous trim (flight code retrims at nearby conditions) */
+        qp_real step = (t.ct_target - ws->trim_ct) / ws->trim_slope;
+        step = qp_clamp(step, QP_C(-2.0) * QP_DEG, QP_C(2.0) * QP_DEG);
+        x = qp_clamp(ws->trim_collective_rad + step, th_min, th_max);
+        slope = ws->trim_slope;
+    }
     qp_real fx;
     s = trim_fn(&t, x, &fx);
     if (QP_IS_ERROR(s)) return s;
     qp_status warn = s;
     /* Bracketing march: steps from the local slope, at most 2 deg (so the first thrust maximum,
      * blade stall, is not stepped over onto the post-stall branch), at least 0.1 deg. */
-    qp_real xp = x, fp = fx, slope = sig * QP_C(5.7) / QP_C(6.0);
+    qp_real xp = x, fp = fx;
     qp_real xlo = x, flo = fx, xhi = x, fhi = fx;
     bool have_lo = fx < QP_C(0.0), have_hi = fx >= QP_C(0.0);
     bool stalled = false;
@@ -445,9 +464,23 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     }
     unsigned solves = t.solves;
     uint32_t evals = t.evals;
-    s = solve(rotor, op, x, ws, out, stations);
-    if (QP_IS_ERROR(s)) return s;
-    out->trim_iterations = (uint16_t)(solves + 1u);
-    out->evaluations = evals + ws->evaluations;
+    if (t.solves > 0 && t.last_x == x && stations == NULL) {
+        /* the last solve was at the answer: its state is already in ws */
+        *out = t.res;
+        s = t.last_st;
+    } else {
+        s = solve(rotor, op, x, ws, out, stations);
+        if (QP_IS_ERROR(s)) return s;
+        solves++;
+        evals += ws->evaluations;
+    }
+    out->trim_iterations = (uint16_t)solves;
+    out->evaluations = evals;
+    if (!(warn & QP_WARN_STALL)) {
+        ws->trim_warm = true;
+        ws->trim_collective_rad = x;
+        ws->trim_ct = out->ct;
+        ws->trim_slope = slope;
+    }
     return s | warn;
 }

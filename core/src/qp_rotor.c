@@ -18,6 +18,19 @@ static qp_real bezier_1d(const qp_real *p, unsigned n, qp_real t)
     return w[0];
 }
 
+/* Fritsch-Carlson (Fritsch-Butland) monotone tangent at point k of a PCHIP shape. */
+static qp_real pchip_slope(const qp_shape *s, unsigned k)
+{
+    unsigned n = s->n;
+    if (k == 0) return (s->v[1] - s->v[0]) / (s->r[1] - s->r[0]);
+    if (k == n - 1) return (s->v[n - 1] - s->v[n - 2]) / (s->r[n - 1] - s->r[n - 2]);
+    qp_real h0 = s->r[k] - s->r[k - 1], h1 = s->r[k + 1] - s->r[k];
+    qp_real d0 = (s->v[k] - s->v[k - 1]) / h0, d1 = (s->v[k + 1] - s->v[k]) / h1;
+    if (d0 * d1 <= QP_C(0.0)) return QP_C(0.0);
+    qp_real w1 = QP_C(2.0) * h1 + h0, w2 = h1 + QP_C(2.0) * h0;
+    return (w1 + w2) / (w1 / d0 + w2 / d1);
+}
+
 qp_status qp_shape_eval(const qp_shape *s, qp_real r, qp_real *v)
 {
     if (s == NULL || v == NULL) return QP_ERR_NULL;
@@ -42,10 +55,29 @@ qp_status qp_shape_eval(const qp_shape *s, qp_real r, qp_real *v)
         *v = s->v[i - 1] + w * (s->v[i] - s->v[i - 1]);
         return QP_OK;
     }
+    if (s->kind == QP_SHAPE_PCHIP) {
+        unsigned i = 1;
+        while (i < n - 1 && r > s->r[i]) i++;
+        qp_real m0, m1;
+        unsigned k0 = i - 1, k1 = i;
+        m0 = pchip_slope(s, k0);
+        m1 = pchip_slope(s, k1);
+        qp_real h = s->r[k1] - s->r[k0], t = (r - s->r[k0]) / h, t2 = t * t, t3 = t2 * t;
+        /* cubic Hermite = cubic Bezier with inner control values v0 + h m0 / 3, v1 - h m1 / 3 */
+        *v = (QP_C(2.0) * t3 - QP_C(3.0) * t2 + QP_C(1.0)) * s->v[k0] + (t3 - QP_C(2.0) * t2 + t) * h * m0 +
+             (QP_C(-2.0) * t3 + QP_C(3.0) * t2) * s->v[k1] + (t3 - t2) * h * m1;
+        return QP_OK;
+    }
     if (s->kind != QP_SHAPE_BEZIER) return QP_ERR_CONFIG;
-    /* r(t) is monotone for ascending control abscissae: bisection, 60 steps at most. */
+    /* r(t) is monotone for ascending control abscissae: bisection to 1e-7 in t (24 steps;
+     * 1e-9 and 30 steps in double builds), at most 60. */
+#ifdef QP_REAL_DOUBLE
+    const qp_real ttol = 1e-9;
+#else
+    const qp_real ttol = 1e-7f;
+#endif
     qp_real lo = QP_C(0.0), hi = QP_C(1.0);
-    for (int k = 0; k < 60 && hi - lo > QP_EPS; k++) {
+    for (int k = 0; k < 60 && hi - lo > ttol; k++) {
         qp_real mid = QP_C(0.5) * (lo + hi);
         if (bezier_1d(s->r, n, mid) < r) lo = mid;
         else hi = mid;
@@ -57,7 +89,8 @@ qp_status qp_shape_eval(const qp_shape *s, qp_real r, qp_real *v)
 static qp_status check_shape(const qp_shape *s, qp_diag *d, const char *f_n, const char *f_r,
                              const char *f_v, const char *f_kind)
 {
-    if (s->kind != QP_SHAPE_LINEAR && s->kind != QP_SHAPE_BEZIER) return fail(d, f_kind, QP_ERR_CONFIG);
+    if (s->kind != QP_SHAPE_LINEAR && s->kind != QP_SHAPE_BEZIER && s->kind != QP_SHAPE_PCHIP)
+        return fail(d, f_kind, QP_ERR_CONFIG);
     if (s->n < 1 || s->n > QP_MAX_SHAPE_POINTS) return fail(d, f_n, QP_ERR_CONFIG);
     for (unsigned i = 0; i < s->n; i++) {
         if (!qp_finite(s->r[i])) return fail(d, f_r, QP_ERR_NONFINITE);

@@ -3,8 +3,8 @@
 #include "cli.h"
 
 #define KH "../shared/validation/knight_hefner_tn626.csv"
-#define VAL_CT_RMS 1.0
-#define VAL_CP_RMS 1.0
+#define VAL_CT_RMS 0.25 /* measured 21.6 % (float and double) */
+#define VAL_CP_RMS 0.15 /* measured 12.6 % */
 
 static void test_knight_hefner(void)
 {

@@ -1,0 +1,25 @@
+#!/bin/sh
+# Float and double builds agree: FM within 0.001 on the baseline rotor and on the Knight &
+# Hefner validation cases (when ../shared is present). Prints "N passed, N failed".
+f=build/qoptr d=build/double/qoptr
+pass=0 fail=0
+check() { # name a b tol
+  if awk -v a="$2" -v b="$3" -v t="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1)); echo "FAIL cross-build $1: float $2 double $3 (tolerance $4)"
+  fi
+}
+fm() { "$1" hover --rotor host_sim/rotors/baseline_700.ini --thrust-n 82.42 --json | sed 's/.*"fm": \([^,]*\),.*/\1/'; }
+check baseline_fm "$(fm $f)" "$(fm $d)" 0.001
+kh=../shared/validation/knight_hefner_tn626.csv
+if [ -f "$kh" ]; then
+  $f validate-kh --data "$kh" --csv > build/kh_float.csv
+  $d validate-kh --data "$kh" --csv > build/kh_double.csv
+  worst=$(paste -d, build/kh_float.csv build/kh_double.csv | awk -F, 'NR > 1 { d = $8 - $18; if (d < 0) d = -d; if (d > w) w = d } END { printf "%.6f", w }')
+  echo "  Knight & Hefner: largest float/double FM difference $worst"
+  check kh_fm "$worst" 0 0.001
+else
+  echo "SKIP: $kh not present (only in the project workspace and CI)"
+fi
+echo "$pass passed, $fail failed"
