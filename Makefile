@@ -77,12 +77,14 @@ test:
 	@cat build/results build/double/results build/cross_results | awk '{p+=$$1; f+=$$3} END {printf "%d passed, %d failed\n", p, f; exit (f > 0)}'
 
 run: $(BUILD)/qoptr
-	@echo "== NACA 0012 at Re 200,000 (table summary)"
-	$(BUILD)/qoptr polar --airfoil naca0012 --re 200000 --summary
-	@echo "== NACA 0012 at Re 1,000,000"
-	$(BUILD)/qoptr polar --airfoil naca0012 --re 1000000 --summary
-	$(BUILD)/qoptr polar --airfoil naca0012 --re 200000 --summary --plot $(BUILD)/naca0012_polar.svg
-	@echo "(plot written to $(BUILD)/naca0012_polar.svg)"
+	@echo "== NACA 0012 table at Re 200,000 and 1,000,000 (qoptr polar --summary)"
+	@$(BUILD)/qoptr polar --airfoil naca0012 --re 200000 --summary --plot $(BUILD)/naca0012_polar.svg
+	@$(BUILD)/qoptr polar --airfoil naca0012 --re 1000000 --summary
+	@echo "== Baseline 700-class rotor at 82.42 N (8 kg with 5 % blockage): design point"
+	@$(BUILD)/qoptr hover --rotor host_sim/rotors/baseline_700.ini --thrust-n 82.42 --plot-radial $(BUILD)/baseline_radial.svg
+	@echo "== Off-design curve"
+	@$(BUILD)/qoptr hover --rotor host_sim/rotors/baseline_700.ini --sweep-thrust-n 30:150:7 --plot $(BUILD)/baseline_offdesign.svg
+	@echo "(plots: $(BUILD)/naca0012_polar.svg, $(BUILD)/baseline_radial.svg, $(BUILD)/baseline_offdesign.svg)"
 
 # Wall-clock figures, then deterministic instruction counts of single calls (callgrind).
 bench: $(BUILD)/tests/bench/bench_core

@@ -98,17 +98,17 @@ int hover_plot_radial(const char *path, const qp_rotor *rot, const qp_hover_stat
         p[k].x0 = 0;
         p[k].x1 = 1;
     }
-    svg_series a = {r, v[0], (int)n, "pitch", 0, 0}, b = {r, v[1], (int)n, "alpha", 1, 0};
+    svg_series a = {r, v[0], (int)n, "pitch", 0, 0, 0}, b = {r, v[1], (int)n, "alpha", 1, 0, 0};
     p[0].s[0] = a;
     p[0].s[1] = b;
     p[0].n_series = 2;
     int map[4] = {2, 3, 4, 5};
     for (int k = 1; k <= 4; k++) {
-        svg_series c = {r, v[map[k - 1]], (int)n, NULL, 0, 0};
+        svg_series c = {r, v[map[k - 1]], (int)n, NULL, 0, 0, 0};
         p[k].s[0] = c;
         p[k].n_series = 1;
     }
-    svg_series e = {r, v[6], (int)n, "Cl", 0, 0}, f = {r, v[7], (int)n, "F", 1, 0};
+    svg_series e = {r, v[6], (int)n, "Cl", 0, 0, 0}, f = {r, v[7], (int)n, "F", 1, 0, 0};
     p[5].s[0] = e;
     p[5].s[1] = f;
     p[5].n_series = 2;
@@ -259,7 +259,7 @@ int cmd_hover(int argc, char **argv)
             double *ys[3] = {yfm, yp, ypl};
             for (int k = 0; k < 3; k++) {
                 p[k].xlabel = "thrust (N)";
-                svg_series s = {xt, ys[k], n, NULL, 0, 1};
+                svg_series s = {xt, ys[k], n, NULL, 0, 1, 0};
                 p[k].s[0] = s;
                 p[k].n_series = 1;
             }
@@ -311,7 +311,7 @@ int hover_plot_offdesign(const char *path, const qp_rotor *rot, const qp_hover_o
     double *ys[3] = {yfm, yp, ypl};
     for (int k = 0; k < 3; k++) {
         p[k].xlabel = "thrust (N)";
-        svg_series s = {xt, ys[k], m, NULL, 0, 1};
+        svg_series s = {xt, ys[k], m, NULL, 0, 1, 0};
         p[k].s[0] = s;
         p[k].n_series = 1;
     }

@@ -81,9 +81,9 @@ static int plot_polar(const char *path, const qp_airfoil_table *t, double mach, 
             cm[r][i] = c.cm;
         }
         snprintf(labels[r], sizeof labels[r], "Re %.0fk", re / 1000.0);
-        svg_series s0 = {al[r], cl[r], NA, labels[r], 0, 0};
-        svg_series s1 = {cd[r], cl[r], NA, labels[r], 0, 0};
-        svg_series s2 = {al[r], cm[r], NA, labels[r], 0, 0};
+        svg_series s0 = {al[r], cl[r], NA, labels[r], 0, 0, 0};
+        svg_series s1 = {cd[r], cl[r], NA, labels[r], 0, 0, 0};
+        svg_series s2 = {al[r], cm[r], NA, labels[r], 0, 0, 0};
         p[0].s[p[0].n_series++] = s0;
         p[1].s[p[1].n_series++] = s1;
         p[2].s[p[2].n_series++] = s2;
@@ -100,8 +100,8 @@ static int plot_polar(const char *path, const qp_airfoil_table *t, double mach, 
         fl2[i] = c.cl;
         fd2[i] = c.cd;
     }
-    svg_series a = {fa, fl, NF, "Cl low Re", 0, 0}, b = {fa, fd, NF, "Cd low Re", 1, 0};
-    svg_series c2 = {fa, fl2, NF, "Cl high Re", 0, 0}, d = {fa, fd2, NF, "Cd high Re", 1, 0};
+    svg_series a = {fa, fl, NF, "Cl low Re", 0, 0, 1}, b = {fa, fd, NF, "Cd low Re", 1, 0, 1};
+    svg_series c2 = {fa, fl2, NF, "Cl high Re", 0, 0, 3}, d = {fa, fd2, NF, "Cd high Re", 1, 0, 3};
     p[3].s[0] = a;
     p[3].s[1] = b;
     p[3].s[2] = c2;

@@ -162,8 +162,8 @@ int cmd_validate_kh(int argc, char **argv)
             if (!cnt[b]) continue;
             snprintf(lab[b][0], 32, "%d blades meas.", b + 2);
             snprintf(lab[b][1], 32, "%d blades pred.", b + 2);
-            svg_series sm = {x[b], ym[b], cnt[b], lab[b][0], 0, 1}, sp = {x[b], yp[b], cnt[b], lab[b][1], 1, 0};
-            svg_series cm = {xc[b], cpm[b], cnt[b], NULL, 0, 1}, cp = {xc[b], cpp[b], cnt[b], NULL, 1, 0};
+            svg_series sm = {x[b], ym[b], cnt[b], lab[b][0], 0, 1, b + 1}, sp = {x[b], yp[b], cnt[b], lab[b][1], 1, 0, b + 1};
+            svg_series cm = {xc[b], cpm[b], cnt[b], NULL, 0, 1, b + 1}, cp = {xc[b], cpp[b], cnt[b], NULL, 1, 0, b + 1};
             p[0].s[p[0].n_series++] = sm;
             p[0].s[p[0].n_series++] = sp;
             p[1].s[p[1].n_series++] = cm;

@@ -7,6 +7,17 @@
 static const char *COLORS[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
                                "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
+/* Text content with XML's special characters escaped. */
+static void put_text(FILE *f, const char *t)
+{
+    for (; t && *t; t++) {
+        if (*t == '&') fputs("&amp;", f);
+        else if (*t == '<') fputs("&lt;", f);
+        else if (*t == '>') fputs("&gt;", f);
+        else fputc(*t, f);
+    }
+}
+
 static double nice_step(double span)
 {
     double raw = span / 5.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
@@ -57,17 +68,19 @@ static void panel(FILE *f, const svg_panel *p, double ox, double oy, double w, d
         fprintf(f, "<text x='%.1f' y='%.1f' font-size='11' text-anchor='end'>%g</text>\n", L - 5,
                 PY(v) + 4, fabs(v) < 1e-12 * sy ? 0.0 : v);
     }
-    fprintf(f, "<text x='%.1f' y='%.1f' font-size='14' text-anchor='middle'>%s</text>\n", (L + R) / 2,
-            T - 12, p->title ? p->title : "");
-    fprintf(f, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>%s</text>\n", (L + R) / 2,
-            B + 35, p->xlabel ? p->xlabel : "");
-    fprintf(f, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle' transform='rotate(-90 %.1f %.1f)'>%s</text>\n",
-            ox + 18, (T + B) / 2, ox + 18, (T + B) / 2, p->ylabel ? p->ylabel : "");
+    fprintf(f, "<text x='%.1f' y='%.1f' font-size='14' text-anchor='middle'>", (L + R) / 2, T - 12);
+    put_text(f, p->title);
+    fprintf(f, "</text>\n<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>", (L + R) / 2, B + 35);
+    put_text(f, p->xlabel);
+    fprintf(f, "</text>\n<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle' transform='rotate(-90 %.1f %.1f)'>",
+            ox + 18, (T + B) / 2, ox + 18, (T + B) / 2);
+    put_text(f, p->ylabel);
+    fputs("</text>\n", f);
     fprintf(f, "<clipPath id='c%d_%d'><rect x='%.1f' y='%.1f' width='%.1f' height='%.1f'/></clipPath>\n",
             (int)ox, (int)oy, L, T, R - L, B - T);
     for (int i = 0; i < p->n_series; i++) {
         const svg_series *s = &p->s[i];
-        const char *c = COLORS[i % 10];
+        const char *c = COLORS[(s->color > 0 ? s->color - 1 : i) % 10];
         fprintf(f, "<g clip-path='url(#c%d_%d)'>", (int)ox, (int)oy);
         if (!s->markers || s->n > 1) {
             fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5'%s points='", c,
@@ -86,7 +99,9 @@ static void panel(FILE *f, const svg_panel *p, double ox, double oy, double w, d
             double ly = T + 14 + 14 * i;
             fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='%s' stroke-width='2'%s/>", R - 110,
                     ly - 4, R - 92, ly - 4, c, s->dashed ? " stroke-dasharray='5,3'" : "");
-            fprintf(f, "<text x='%.1f' y='%.1f' font-size='11'>%s</text>\n", R - 88, ly, s->label);
+            fprintf(f, "<text x='%.1f' y='%.1f' font-size='11'>", R - 88, ly);
+            put_text(f, s->label);
+            fputs("</text>\n", f);
         }
     }
 #undef PX
@@ -103,8 +118,9 @@ int svg_write(const char *path, const char *title, const svg_panel *panels, int 
     fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='sans-serif'>\n",
             w * cols, h * rows + 30);
     fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
-    fprintf(f, "<text x='%.0f' y='20' font-size='16' text-anchor='middle'>%s</text>\n", w * cols / 2,
-            title ? title : "");
+    fprintf(f, "<text x='%.0f' y='20' font-size='16' text-anchor='middle'>", w * cols / 2);
+    put_text(f, title);
+    fputs("</text>\n", f);
     for (int i = 0; i < n_panels; i++) panel(f, &panels[i], w * (i % cols), 30 + h * (i / cols), w, h);
     fprintf(f, "</svg>\n");
     return fclose(f) ? -1 : 0;

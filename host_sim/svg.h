@@ -10,6 +10,7 @@ typedef struct {
     const char *label;
     int dashed;   /* 1: dashed line */
     int markers;  /* 1: draw points as circles */
+    int color;    /* 1-based palette index; 0: by series order */
 } svg_series;
 
 typedef struct {
