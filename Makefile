@@ -97,7 +97,7 @@ bench: $(BUILD)/tests/bench/bench_core
 	    ir=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=$$fn \
 	          $(BUILD)/tests/bench/bench_core --once $$mode 2>&1 | awk '/Collected/ {print $$NF}'); \
 	    printf "  %-12s %12s instructions\n" $$mode $$ir; done; \
-	  echo "  (trim-warm counts only the trim; lookup1000 is 1000 lookups)"; \
+	  echo "  (trim-warm: 83.5 N after a trim at 82.42 N, only the second counted; lookup1000: 1000 lookups)"; \
 	else echo "valgrind not installed: no instruction counts (apt-get install valgrind)"; fi
 
 $(BUILD)/tests/bench/bench_core: tests/bench/bench_core.c $(HOST_OBJ) $(BUILD)/libqoptr.a

@@ -54,6 +54,7 @@ int cmd_optimize(int argc, char **argv)
         json_num(stdout, "evaluations", r.evaluations, true);
         json_num(stdout, "wall_s", r.wall_s, true);
         json_str(stdout, "active_constraints", r.active, true);
+        if (r.design.def.n_segments > 1) json_num(stdout, "transition_r", r.design.def.segment_end_r[0], true);
         char af[80];
         snprintf(af, sizeof af, "%s%s%s", r.design.def.airfoil[0]->name, r.design.def.n_segments > 1 ? "," : "",
                  r.design.def.n_segments > 1 ? r.design.def.airfoil[1]->name : "");

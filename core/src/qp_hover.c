@@ -13,10 +13,21 @@ typedef struct {
     const qp_airfoil_table *table;
     const qp_airfoil_options *aero;
     bool tip, root;
-    /* outputs of the last evaluation */
+    /* outputs of the last evaluation, at phi_last with status st_last */
     qp_coeffs c;
-    qp_real f_loss, u, re, mach;
+    qp_real f_loss, u, re, mach, phi_last;
+    qp_status st_last;
 } annulus;
+
+static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g);
+
+/* Leave the annulus state at phi (re-evaluating only if the last evaluation was elsewhere). */
+static qp_status annulus_at(annulus *a, qp_real phi)
+{
+    if (a->phi_last == phi) return a->st_last;
+    qp_real g;
+    return annulus_residual(a, phi, &g);
+}
 
 static qp_real prandtl(qp_real k, qp_real phi_abs)
 {
@@ -40,6 +51,8 @@ static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g)
     if (a->tip) f *= prandtl(a->k_tip, pa);
     if (a->root) f *= prandtl(a->k_root, pa);
     a->f_loss = f;
+    a->phi_last = phi;
+    a->st_last = st;
     qp_real cfz = a->c.cl * cp - a->c.cd * sp;
     *g = QP_C(0.5) * a->sigma * cfz - QP_C(4.0) * f * qp_fabs(sp) * (a->r * sp - a->lc * cp);
     return st;
@@ -76,7 +89,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
         if (gp == QP_C(0.0)) {
             *phi = phi_prev;
             *evals = n;
-            return annulus_residual(a, phi_prev, &gp) | st;
+            return annulus_at(a, phi_prev) | st;
         }
         qp_real x2 = gp > QP_C(0.0) ? qp_min(phi_prev + step, hi) : qp_max(phi_prev - step, lo);
         qp_real g2;
@@ -94,7 +107,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
             st |= s & QP_WARN_NOT_CONVERGED;
             *phi = r;
             *evals = n;
-            return st | (annulus_residual(a, r, &gp) & ~QP_WARN_NOT_CONVERGED);
+            return st | (annulus_at(a, r) & ~QP_WARN_NOT_CONVERGED);
         }
         /* previous phi too far off: fall back to the full bracket */
     }
@@ -119,7 +132,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
     if (ghi > QP_C(0.0)) {
         *phi = hi;
         *evals = n;
-        return annulus_residual(a, hi, &ghi) | QP_WARN_NOT_CONVERGED;
+        return annulus_at(a, hi) | QP_WARN_NOT_CONVERGED;
     }
     qp_real r;
     s = qp_root_brent(annulus_residual, a, lo, glo, hi, ghi, PHI_TOL, QP_C(0.0),
@@ -129,8 +142,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
     st |= s & QP_WARN_NOT_CONVERGED;
     *phi = r;
     *evals = n;
-    qp_real g;
-    return st | (annulus_residual(a, r, &g) & ~QP_WARN_NOT_CONVERGED);
+    return st | (annulus_at(a, r) & ~QP_WARN_NOT_CONVERGED);
 }
 
 static qp_status fail(qp_diag *d, const char *field, qp_status s)
@@ -206,6 +218,8 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         a.aero = &op->aero;
         a.tip = op->tip_loss;
         a.root = op->root_loss && rotor->r0 > QP_C(0.0);
+        a.phi_last = QP_HUGE;
+        a.st_last = QP_OK;
         qp_real phi;
         unsigned n;
         qp_status s = solve_annulus(&a, warm ? ws->phi[i] : QP_C(0.0), warm, &phi, &n);

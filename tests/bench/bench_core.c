@@ -38,7 +38,15 @@ __attribute__((noinline)) void bench_target_solve(qp_hover_ws *ws)
     if (qp_hover_solve(&rot, &rf.op, 0.0917f, ws, &r, NULL, &d) >= 0) sink += r.power_w;
 }
 
-__attribute__((noinline)) void bench_target_trim(qp_hover_ws *ws)
+__attribute__((noinline)) void bench_target_trim(qp_hover_ws *ws, qp_real thrust_n)
+{
+    qp_hover_result r;
+    qp_diag d;
+    if (qp_hover_trim(&rot, &rf.op, thrust_n, ws, &r, NULL, &d) >= 0) sink += r.power_w;
+}
+
+/* Not counted: brings the workspace to a trimmed state nearby. */
+__attribute__((noinline)) void bench_warmup_trim(qp_hover_ws *ws)
 {
     qp_hover_result r;
     qp_diag d;
@@ -60,10 +68,10 @@ int main(int argc, char **argv)
         /* one call of a target, for instruction counting */
         if (!strcmp(argv[2], "lookup1000")) bench_target_lookup1000();
         else if (!strcmp(argv[2], "solve-cold")) bench_target_solve(&ws);
-        else if (!strcmp(argv[2], "trim-cold")) bench_target_trim(&ws);
+        else if (!strcmp(argv[2], "trim-cold")) bench_target_trim(&ws, 82.42f);
         else if (!strcmp(argv[2], "trim-warm")) {
-            bench_target_solve(&ws); /* warm start from a neighbouring state (not counted) */
-            bench_target_trim(&ws);
+            bench_warmup_trim(&ws); /* previous trim at 82.42 N (not counted) */
+            bench_target_trim(&ws, 83.5f);
         } else return 2;
         return 0;
     }
@@ -94,7 +102,7 @@ int main(int argc, char **argv)
     t0 = now_s();
     for (int k = 0; k < m; k++) {
         if (qp_hover_ws_reset(&ws) != QP_OK) return 1;
-        bench_target_trim(&ws);
+        bench_target_trim(&ws, 82.42f);
     }
     t1 = now_s();
     printf("  hover trim, cold start:    %8.2f us per call\n", (t1 - t0) / m * 1e6);

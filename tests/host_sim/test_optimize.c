@@ -192,6 +192,26 @@ static void test_reference_rc410(void)
     reference_case("host_sim/rotors/rc410_700_start.ini", "host_sim/designs/hover_700_rc410.ini", 0.693, &r);
 }
 
+/* Discrete airfoil choice: every single-airfoil design is in the search space (a pair of the same
+ * airfoil), so the two-segment result must be at least as good as RC(3)-10 alone. */
+static void test_airfoil_selection(void)
+{
+    rotor_file b = load("host_sim/rotors/rc310_700_start.ini");
+    opt_spec s;
+    char err[200];
+    CHECK(opt_spec_load("host_sim/designs/hover_700_airfoils.ini", &s, err, sizeof err) == 0);
+    CHECK(s.n_airfoils == 3 && s.two_segments);
+    static opt_result r;
+    CHECK(opt_run(&s, &b, &r, err, sizeof err) == 0);
+    printf("  airfoil selection: %s + %s, transition r %.3f, FM %.4f\n", r.design.def.airfoil[0]->name,
+           r.design.def.n_segments > 1 ? r.design.def.airfoil[1]->name : "-", (double)r.design.def.segment_end_r[0],
+           (double)r.hover.fm);
+    CHECK(r.hover.fm >= 0.6985 - 1e-4);
+    CHECK(r.design.def.n_segments == 2);
+    CHECK(r.design.def.segment_end_r[0] >= s.transition_min_r && r.design.def.segment_end_r[0] <= s.transition_max_r);
+    CHECK(constraints_hold(&s, &r.design.def));
+}
+
 static void test_bounds_and_determinism(void)
 {
     rotor_file b = load("host_sim/rotors/baseline_700.ini");
@@ -259,6 +279,7 @@ int main(void)
     QT_RUN(test_verification_optimum_rotor);
     QT_RUN(test_reference_rc310);
     QT_RUN(test_reference_rc410);
+    QT_RUN(test_airfoil_selection);
     QT_RUN(test_bounds_and_determinism);
     QT_RUN(test_infeasible_specs);
     return qt_done();
