@@ -42,6 +42,7 @@ int cmd_c81_export(int argc, char **argv);
 int cmd_hover(int argc, char **argv);
 int cmd_validate_kh(int argc, char **argv);
 int cmd_optimize(int argc, char **argv);
+int cmd_forward(int argc, char **argv);
 
 
 

@@ -14,7 +14,12 @@ static void usage(FILE *f)
             "              [--no-tip-loss] [--no-root-loss] [--compressibility none|pg|kaplan] [--json]\n"
             "              [--csv STATIONS.csv] [--sweep-thrust-n A:B:N [--plot F.svg]] [--plot-radial F.svg]\n"
             "  validate-kh [--data knight_hefner_tn626.csv] [--markdown|--csv] [--plot F.svg]\n"
-            "  optimize    --rotor FILE --spec FILE [--json] [--out FILE.ini] [--plot PREFIX] [--quiet]\n");
+            "  optimize    --rotor FILE --spec FILE [--json] [--out FILE.ini] [--plot PREFIX] [--quiet]\n"
+            "  forward     --rotor FILE (--speed-mps V | --sweep-speed-mps A:B:N) (--thrust-n T | --collective-deg TH)\n"
+            "              [--inflow uniform|glauert|coleman|drees|payne|white-blake|pitt-peters|pitt-peters-moments|\n"
+            "              mangler-squire|howlett] [--trim prescribed|thrust|windtunnel] [--alpha-tpp-deg A]\n"
+            "              [--shaft-deg S] [--cyclic-1c-deg C] [--cyclic-1s-deg S] [--hub articulated|teeter-soft|\n"
+            "              teeter-stiff] [--rpm N] [--json] [--all-inflow] [--plot F.svg]\n");
 }
 
 int main(int argc, char **argv)
@@ -28,6 +33,7 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "hover") == 0) return cmd_hover(argc, argv);
     if (strcmp(argv[1], "validate-kh") == 0) return cmd_validate_kh(argc, argv);
     if (strcmp(argv[1], "optimize") == 0) return cmd_optimize(argc, argv);
+    if (strcmp(argv[1], "forward") == 0) return cmd_forward(argc, argv);
     fprintf(stderr, "qoptr: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_USAGE;

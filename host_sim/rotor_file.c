@@ -10,6 +10,22 @@
 
 #define MAXV QP_MAX_SHAPE_POINTS
 
+static const char *INFLOW_NAMES[QP_INFLOW_COUNT] = {"uniform", "glauert", "coleman", "drees", "payne",
+                                                  "white-blake", "pitt-peters", "pitt-peters-moments",
+                                                  "mangler-squire", "howlett"};
+
+int forward_inflow_parse(const char *s)
+{
+    for (int i = 0; i < QP_INFLOW_COUNT; i++)
+        if (!strcmp(s, INFLOW_NAMES[i])) return i;
+    return -1;
+}
+
+const char *forward_inflow_name(qp_inflow_model m)
+{
+    return (unsigned)m < QP_INFLOW_COUNT ? INFLOW_NAMES[m] : "?";
+}
+
 typedef struct {
     const char *file;
     int line;
@@ -78,6 +94,9 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
     r.radius = r.diameter = -1;
     int nb = 0;
     bool have_rpm = false;
+    double hub_flap = 0, hub_lag = 0, hub_us = 0;
+    o.n_azimuth = 36;
+    o.inflow = QP_INFLOW_DREES;
     char section[32] = "";
     const char *s = text;
     char line[1024];
@@ -101,8 +120,9 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
             *e = '\0';
             snprintf(section, sizeof section, "%s", trim(l + 1));
             if (strcmp(section, "rotor") && strcmp(section, "blade") && strcmp(section, "atmosphere") &&
-                strcmp(section, "hover"))
-                return perr(&p, "unknown section (rotor, blade, atmosphere, hover)", section);
+                strcmp(section, "hover") && strcmp(section, "hub") && strcmp(section, "forward"))
+                return perr(&p, "unknown section (rotor, blade, atmosphere, hover, hub, forward)", section);
+            if (!strcmp(section, "hub")) o.has_hub = true;
             continue;
         }
         char *eq = strchr(l, '=');
@@ -175,6 +195,38 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
             else if (!strcmp(key, "viscosity_pa_s")) { r.mu = v; r.have_mu = true; }
             else if (!strcmp(key, "speed_of_sound_m_s")) { r.a = v; r.have_a = true; }
             else return perr(&p, "unknown key in [atmosphere]", key);
+        } else if (!strcmp(section, "hub")) {
+            if (!strcmp(key, "type")) {
+                if (!strcmp(val, "articulated")) o.hub.kind = QP_HUB_ARTICULATED;
+                else if (!strcmp(val, "teeter_soft")) o.hub.kind = QP_HUB_TEETER_SOFT;
+                else if (!strcmp(val, "teeter_stiff")) o.hub.kind = QP_HUB_TEETER_STIFF;
+                else return perr(&p, "expected articulated, teeter_soft or teeter_stiff", key);
+            } else if (!strcmp(key, "mass_distribution")) {
+                if (!strcmp(val, "uniform")) o.mass_linear = 0;
+                else if (!strcmp(val, "linear")) o.mass_linear = 1;
+                else return perr(&p, "expected uniform or linear", key);
+            } else {
+                NEED_NUM();
+                if (!strcmp(key, "flap_hinge_offset_m")) hub_flap = v;
+                else if (!strcmp(key, "lag_hinge_offset_m")) hub_lag = v;
+                else if (!strcmp(key, "blade_mass_kg")) o.blade_mass_kg = v;
+                else if (!strcmp(key, "flap_inertia_kg_m2")) o.flap_inertia_kg_m2 = v;
+                else if (!strcmp(key, "flap_spring_nm_rad")) o.hub.flap_spring_nm_rad = (qp_real)v;
+                else if (!strcmp(key, "lag_damper_nms_rad")) o.hub.lag_damper_nms_rad = (qp_real)v;
+                else if (!strcmp(key, "precone_deg")) o.hub.precone_rad = (qp_real)(v * 3.14159265358979323846 / 180.0);
+                else if (!strcmp(key, "undersling_m")) hub_us = v;
+                else return perr(&p, "unknown key in [hub]", key);
+            }
+        } else if (!strcmp(section, "forward")) {
+            if (!strcmp(key, "inflow")) {
+                int m = forward_inflow_parse(val);
+                if (m < 0) return perr(&p, "unknown inflow model (see qoptr forward --help)", key);
+                o.inflow = (qp_inflow_model)m;
+            } else if (!strcmp(key, "azimuth_steps")) {
+                NEED_NUM();
+                if (v != floor(v) || v < 12 || v > QP_MAX_AZIMUTH || ((int)v) % 4) return perr(&p, "must be a multiple of 4 in 12..72", key);
+                o.n_azimuth = (int)v;
+            } else return perr(&p, "unknown key in [forward]", key);
         } else {
             if (!strcmp(key, "tip_loss")) { if (parse_bool(&p, key, val, &o.op.tip_loss)) return -1; }
             else if (!strcmp(key, "root_loss")) { if (parse_bool(&p, key, val, &o.op.root_loss)) return -1; }
@@ -270,6 +322,38 @@ int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *e
         for (int i = 0; i < r.n_twist; i++) {
             ts->r[i] = (qp_real)r.twist_r[i];
             ts->v[i] = (qp_real)r.twist[i];
+        }
+    }
+    /* hub: hinge offsets and undersling as fractions of R; mass per length m0 + m1 r on [r_m, 1] */
+    if (o.has_hub) {
+        p.line = 0;
+        o.hub.flap_hinge_r = (qp_real)(hub_flap / R);
+        o.hub.lag_hinge_r = (qp_real)(hub_lag / R);
+        o.hub.undersling_r = (qp_real)(hub_us / R);
+        if (!(o.blade_mass_kg > 0)) return perr(&p, "missing or not positive", "[hub] blade_mass_kg");
+        double a = o.hub.kind == QP_HUB_ARTICULATED ? hub_flap / R : 0.0, e = a;
+        double l1 = 1 - a, l2 = (1 - a * a) / 2;
+        if (!o.mass_linear) {
+            o.hub.mass_m0_kg_m = (qp_real)(o.blade_mass_kg / (R * l1));
+            o.hub.mass_m1_kg_m = 0;
+        } else {
+            if (!(o.flap_inertia_kg_m2 > 0)) return perr(&p, "needed with mass_distribution = linear", "[hub] flap_inertia_kg_m2");
+            /* M = R (m0 l1 + m1 l2), I = R^3 (m0 j1 + m1 j2), j1 = int (r-e)^2, j2 = int r (r-e)^2 */
+            double j1 = 0, j2 = 0;
+            for (int k = 0; k <= 2000; k++) {
+                double rr = a + (1 - a) * k / 2000.0, w = (k == 0 || k == 2000) ? 0.5 : 1.0;
+                j1 += w * (rr - e) * (rr - e);
+                j2 += w * rr * (rr - e) * (rr - e);
+            }
+            j1 *= (1 - a) / 2000.0;
+            j2 *= (1 - a) / 2000.0;
+            double A = R * l1, B = R * l2, C = R * R * R * j1, D = R * R * R * j2, det = A * D - B * C;
+            double m0 = (o.blade_mass_kg * D - B * o.flap_inertia_kg_m2) / det;
+            double m1 = (A * o.flap_inertia_kg_m2 - C * o.blade_mass_kg) / det;
+            if (m0 + m1 * a <= 0 || m0 + m1 <= 0)
+                return perr(&p, "no positive linear mass distribution has this inertia and mass", "[hub] flap_inertia_kg_m2");
+            o.hub.mass_m0_kg_m = (qp_real)m0;
+            o.hub.mass_m1_kg_m = (qp_real)m1;
         }
     }
     /* atmosphere */

@@ -3,7 +3,7 @@
 #define QP_ROTOR_FILE_H
 
 #include <stdio.h>
-#include "qp_hover.h"
+#include "qp_forward.h"
 
 typedef struct {
     qp_rotor_def def;
@@ -12,6 +12,13 @@ typedef struct {
     char airfoil_names[QP_MAX_AIRFOIL_SEGMENTS][32];
     double altitude_m, temperature_offset_k; /* when the ISA form was used */
     bool isa;
+    /* forward flight ([hub] and [forward] sections; has_hub false when absent) */
+    bool has_hub;
+    qp_hub_def hub;
+    double blade_mass_kg, flap_inertia_kg_m2;
+    int mass_linear;
+    qp_inflow_model inflow;
+    int n_azimuth;
 } rotor_file;
 
 /* Parse; on error returns -1 and writes "FILE:LINE: message" into err. */
@@ -20,5 +27,9 @@ int rotor_file_load(const char *path, rotor_file *rf, char *err, size_t errlen);
 int rotor_file_parse(const char *text, const char *name, rotor_file *rf, char *err, size_t errlen);
 /* Write a rotor file that rotor_file_load reads back to the same definition (shapes as tables). */
 int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment);
+
+/* Inflow model names as on the command line ("drees", "pitt-peters", ...); -1 if unknown. */
+int forward_inflow_parse(const char *s);
+const char *forward_inflow_name(qp_inflow_model m);
 
 #endif

@@ -1,0 +1,264 @@
+/* qoptr forward: forward-flight loads, flapping and power; speed sweeps over inflow models. */
+#include "cli.h"
+#include "rotor_file.h"
+#include "svg.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define D2R (3.14159265358979323846 / 180.0)
+
+static int parse_hub(const char *s, qp_hub_kind *k)
+{
+    if (!strcmp(s, "articulated")) *k = QP_HUB_ARTICULATED;
+    else if (!strcmp(s, "teeter-soft")) *k = QP_HUB_TEETER_SOFT;
+    else if (!strcmp(s, "teeter-stiff")) *k = QP_HUB_TEETER_STIFF;
+    else return -1;
+    return 0;
+}
+
+static void print_json(const qp_forward_op *op, const qp_forward_result *r, qp_status st, int trim_it)
+{
+    printf("{");
+    json_num(stdout, "status", st, true);
+    json_num(stdout, "speed_mps", op->speed_m_s, true);
+    json_num(stdout, "mu", r->mu, true);
+    json_num(stdout, "ct", r->ct, true);
+    json_num(stdout, "ch", r->ch, true);
+    json_num(stdout, "cy", r->cy, true);
+    json_num(stdout, "cq", r->cq, true);
+    json_num(stdout, "cp", r->cp, true);
+    json_num(stdout, "cmx", r->cmx, true);
+    json_num(stdout, "cmy", r->cmy, true);
+    json_num(stdout, "thrust_n", r->thrust_n, true);
+    json_num(stdout, "power_w", r->power_w, true);
+    json_num(stdout, "power_induced_w", r->power_induced_w, true);
+    json_num(stdout, "power_profile_w", r->power_profile_w, true);
+    json_num(stdout, "lambda0", r->lambda0, true);
+    json_num(stdout, "coning_deg", r->coning_rad / D2R, true);
+    json_num(stdout, "beta_long_deg", r->beta_1c_rad / D2R, true);
+    json_num(stdout, "beta_lat_deg", r->beta_1s_rad / D2R, true);
+    json_num(stdout, "collective_deg", op->collective_rad / D2R, true);
+    json_num(stdout, "cyclic_long_deg", op->cyclic_1c_rad / D2R, true);
+    json_num(stdout, "cyclic_lat_deg", op->cyclic_1s_rad / D2R, true);
+    json_num(stdout, "alpha_shaft_deg", op->shaft_angle_rad / D2R, true);
+    json_num(stdout, "alpha_tpp_deg", r->alpha_tpp_rad / D2R, true);
+    json_num(stdout, "lag_mean_deg", r->lag_mean_rad / D2R, true);
+    json_num(stdout, "ms_weight_type1", r->ms_weight_type1, true);
+    json_num(stdout, "revolutions", r->revolutions, true);
+    json_num(stdout, "trim_iterations", trim_it, false);
+    printf("}\n");
+}
+
+int cmd_forward(int argc, char **argv)
+{
+    bool used[256];
+    if (argc > 256) return CLI_USAGE;
+    cli_args a;
+    cli_init(&a, argc, argv, used);
+    const char *path = cli_get(&a, "--rotor");
+    if (!path) {
+        fprintf(stderr, "qoptr: --rotor is required\n");
+        return CLI_USAGE;
+    }
+    static rotor_file rf;
+    char err[300];
+    if (rotor_file_load(path, &rf, err, sizeof err)) {
+        fprintf(stderr, "qoptr: --rotor: %s\n", err);
+        return CLI_USAGE;
+    }
+    if (!rf.has_hub) {
+        fprintf(stderr, "qoptr: --rotor: %s has no [hub] section (needed for forward flight)\n", path);
+        return CLI_USAGE;
+    }
+    double speed = NAN, thrust = NAN, coll = NAN, atpp = 0, shaft = 0, c1c = 0, c1s = 0, rpm = rf.op.rotor_speed_rpm;
+    bool has_speed = cli_get(&a, "--speed-mps") != NULL, has_t = cli_get(&a, "--thrust-n") != NULL;
+    bool has_c = cli_get(&a, "--collective-deg") != NULL;
+    if ((has_speed && !cli_number(&a, "--speed-mps", &speed, true)) || (has_t && !cli_number(&a, "--thrust-n", &thrust, true)) ||
+        (has_c && !cli_number(&a, "--collective-deg", &coll, true)) || !cli_number(&a, "--alpha-tpp-deg", &atpp, false) ||
+        !cli_number(&a, "--shaft-deg", &shaft, false) || !cli_number(&a, "--cyclic-1c-deg", &c1c, false) ||
+        !cli_number(&a, "--cyclic-1s-deg", &c1s, false) || !cli_number(&a, "--rpm", &rpm, false))
+        return CLI_USAGE;
+    const char *inflow = cli_get(&a, "--inflow"), *trim = cli_get(&a, "--trim"), *hub = cli_get(&a, "--hub");
+    const char *sweep = cli_get(&a, "--sweep-speed-mps"), *plot = cli_get(&a, "--plot");
+    bool json = cli_flag(&a, "--json"), all_models = cli_flag(&a, "--all-inflow");
+    if (!cli_all_used(&a)) return CLI_USAGE;
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = (qp_real)rpm;
+    op.air = rf.op.air;
+    op.aero = rf.op.aero;
+    op.tip_loss = rf.op.tip_loss;
+    op.inflow = rf.inflow;
+    op.n_azimuth = (uint8_t)rf.n_azimuth;
+    op.shaft_angle_rad = (qp_real)(shaft * D2R);
+    op.cyclic_1c_rad = (qp_real)(c1c * D2R);
+    op.cyclic_1s_rad = (qp_real)(c1s * D2R);
+    op.collective_rad = (qp_real)((has_c ? coll : 6.0) * D2R);
+    if (inflow) {
+        int m = forward_inflow_parse(inflow);
+        if (m < 0) {
+            fprintf(stderr, "qoptr: --inflow: unknown model '%s' (uniform, glauert, coleman, drees, payne, white-blake, "
+                            "pitt-peters, pitt-peters-moments, mangler-squire, howlett)\n", inflow);
+            return CLI_USAGE;
+        }
+        op.inflow = (qp_inflow_model)m;
+    }
+    qp_hub_def hd = rf.hub;
+    if (hub && parse_hub(hub, &hd.kind)) {
+        fprintf(stderr, "qoptr: --hub: '%s' is not articulated, teeter-soft or teeter-stiff\n", hub);
+        return CLI_USAGE;
+    }
+    qp_trim_mode mode = has_t ? QP_TRIM_THRUST : QP_TRIM_PRESCRIBED;
+    if (trim) {
+        if (!strcmp(trim, "prescribed")) mode = QP_TRIM_PRESCRIBED;
+        else if (!strcmp(trim, "thrust")) mode = QP_TRIM_THRUST;
+        else if (!strcmp(trim, "windtunnel")) mode = QP_TRIM_WINDTUNNEL;
+        else if (!strcmp(trim, "vehicle")) {
+            fprintf(stderr, "qoptr: --trim vehicle is not implemented yet (needs the vehicle model)\n");
+            return CLI_USAGE;
+        } else {
+            fprintf(stderr, "qoptr: --trim: '%s' is not prescribed, thrust or windtunnel\n", trim);
+            return CLI_USAGE;
+        }
+    }
+    if (mode != QP_TRIM_PRESCRIBED && !has_t) {
+        fprintf(stderr, "qoptr: --trim %s needs --thrust-n\n", trim);
+        return CLI_USAGE;
+    }
+    if (mode == QP_TRIM_PRESCRIBED && !has_c) {
+        fprintf(stderr, "qoptr: forward needs --thrust-n T (trim) or --collective-deg TH (prescribed)\n");
+        return CLI_USAGE;
+    }
+    if (!has_speed && !sweep) {
+        fprintf(stderr, "qoptr: forward needs --speed-mps V or --sweep-speed-mps A:B:N\n");
+        return CLI_USAGE;
+    }
+    qp_rotor rot;
+    qp_hub h;
+    qp_diag d = {0};
+    if (QP_IS_ERROR(qp_rotor_init(&rf.def, &rot, &d)) || QP_IS_ERROR(qp_hub_init(&hd, &rot, &h, &d))) {
+        fprintf(stderr, "qoptr: --rotor: %s: invalid %s\n", path, d.field ? d.field : "rotor");
+        return CLI_USAGE;
+    }
+    qp_forward_ws ws;
+    if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
+    qp_forward_result r;
+    if (!sweep) {
+        op.speed_m_s = (qp_real)speed;
+        qp_status st = qp_forward_trim(&rot, &h, &op, mode, (qp_real)(has_t ? thrust : 1.0), (qp_real)(atpp * D2R), &ws,
+                                       &r, &d);
+        if (QP_IS_ERROR(st)) {
+            fprintf(stderr, "qoptr: forward: %s%s%s\n", qp_status_str(st), d.field ? ": " : "", d.field ? d.field : "");
+            return CLI_USAGE;
+        }
+        if (json) print_json(&op, &r, st, 0);
+        else {
+            printf("%s at %.2f m/s (mu %.4f), %s inflow, %s: status %s\n", rf.name, speed, (double)r.mu,
+                   forward_inflow_name(op.inflow), hd.kind == QP_HUB_ARTICULATED ? "articulated" : hd.kind == QP_HUB_TEETER_SOFT ? "teeter soft" : "teeter stiff",
+                   qp_status_str(st));
+            printf("  thrust %.2f N  power %.1f W (induced %.1f, profile %.1f)  CT %.6f  CH %.2e  CY %.2e\n",
+                   (double)r.thrust_n, (double)r.power_w, (double)r.power_induced_w, (double)r.power_profile_w,
+                   (double)r.ct, (double)r.ch, (double)r.cy);
+            printf("  collective %.3f deg, cyclic 1c %.3f / 1s %.3f deg, shaft %.3f deg, TPP %.3f deg\n",
+                   op.collective_rad / D2R, op.cyclic_1c_rad / D2R, op.cyclic_1s_rad / D2R, op.shaft_angle_rad / D2R,
+                   r.alpha_tpp_rad / D2R);
+            printf("  flapping: coning %.3f, longitudinal %.3f, lateral %.3f deg; %d revolutions\n",
+                   r.coning_rad / D2R, r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, r.revolutions);
+        }
+        return 0;
+    }
+    double v0, v1;
+    int n;
+    if (!cli_parse_range(sweep, &v0, &v1, &n) || v0 < 0 || !(v1 > v0) || n > 200) {
+        fprintf(stderr, "qoptr: --sweep-speed-mps: '%s' is not A:B:N with 0 <= A < B, 2 <= N <= 200\n", sweep);
+        return CLI_USAGE;
+    }
+    int models[QP_INFLOW_COUNT], nm = 0;
+    if (all_models || plot) {
+        for (int m = 0; m < QP_INFLOW_COUNT; m++) models[nm++] = m;
+    } else {
+        models[nm++] = op.inflow;
+    }
+    static double xs[QP_INFLOW_COUNT][200], pw[QP_INFLOW_COUNT][200], blat[QP_INFLOW_COUNT][200], blong[QP_INFLOW_COUNT][200];
+    int cnt[QP_INFLOW_COUNT] = {0};
+    if (json) printf("{\"sweep\": [");
+    else printf("%-20s %8s %7s %10s %10s %9s %9s %8s\n", "inflow", "speed", "mu", "power_w", "thrust_n", "b1c_deg", "b1s_deg", "status");
+    bool first = true;
+    for (int mi = 0; mi < nm; mi++) {
+        qp_forward_op o = op;
+        o.inflow = (qp_inflow_model)models[mi];
+        if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
+        for (int i = 0; i < n; i++) {
+            o.speed_m_s = (qp_real)(v0 + (v1 - v0) * i / (n - 1));
+            qp_status st = qp_forward_trim(&rot, &h, &o, mode, (qp_real)(has_t ? thrust : 1.0), (qp_real)(atpp * D2R), &ws, &r, &d);
+            if (QP_IS_ERROR(st)) {
+                fprintf(stderr, "qoptr: forward at %.2f m/s (%s): %s\n", (double)o.speed_m_s, forward_inflow_name(o.inflow),
+                        qp_status_str(st));
+                if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
+                continue;
+            }
+            int k = cnt[mi]++;
+            xs[mi][k] = o.speed_m_s;
+            pw[mi][k] = r.power_w;
+            blat[mi][k] = r.beta_1s_rad / D2R;
+            blong[mi][k] = r.beta_1c_rad / D2R;
+            if (json) {
+                printf("%s{", first ? "" : ", ");
+                json_str(stdout, "inflow", forward_inflow_name(o.inflow), true);
+                json_num(stdout, "speed_mps", o.speed_m_s, true);
+                json_num(stdout, "mu", r.mu, true);
+                json_num(stdout, "power_w", r.power_w, true);
+                json_num(stdout, "beta_long_deg", r.beta_1c_rad / D2R, true);
+                json_num(stdout, "beta_lat_deg", r.beta_1s_rad / D2R, true);
+                json_num(stdout, "collective_deg", o.collective_rad / D2R, true);
+                json_num(stdout, "status", st, false);
+                printf("}");
+                first = false;
+            } else {
+                printf("%-20s %8.2f %7.4f %10.2f %10.2f %9.3f %9.3f %8d\n", forward_inflow_name(o.inflow), (double)o.speed_m_s,
+                       (double)r.mu, (double)r.power_w, (double)r.thrust_n, r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, st);
+            }
+        }
+        if (!json && nm == 1) {
+            /* minimum-power speed of the sweep (parabolic refinement around the lowest point) */
+            int kmin = 0;
+            for (int k = 1; k < cnt[mi]; k++)
+                if (pw[mi][k] < pw[mi][kmin]) kmin = k;
+            double vmin = cnt[mi] ? xs[mi][kmin] : NAN;
+            if (kmin > 0 && kmin + 1 < cnt[mi]) {
+                double y0 = pw[mi][kmin - 1], y1 = pw[mi][kmin], y2 = pw[mi][kmin + 1], hh = xs[mi][kmin] - xs[mi][kmin - 1];
+                double den = y0 - 2 * y1 + y2;
+                if (den > 0) vmin = xs[mi][kmin] + 0.5 * hh * (y0 - y2) / den;
+            }
+            printf("minimum-power speed: %.2f m/s (%.1f W at the nearest sweep point)\n", vmin, cnt[mi] ? pw[mi][kmin] : NAN);
+        }
+    }
+    if (json) printf("]}\n");
+    if (plot) {
+        svg_panel p[3];
+        memset(p, 0, sizeof p);
+        p[0].title = "Power required";
+        p[0].ylabel = "W";
+        p[1].title = "Lateral flapping beta_1s";
+        p[1].ylabel = "deg";
+        p[2].title = "Longitudinal flapping beta_1c";
+        p[2].ylabel = "deg";
+        for (int k = 0; k < 3; k++) {
+            p[k].xlabel = "speed (m/s)";
+            for (int mi = 0; mi < nm; mi++) {
+                double *y = k == 0 ? pw[mi] : k == 1 ? blat[mi] : blong[mi];
+                svg_series s = {xs[mi], y, cnt[mi], forward_inflow_name((qp_inflow_model)models[mi]), mi >= 5, 0, 0};
+                p[k].s[p[k].n_series++] = s;
+            }
+        }
+        char title[200];
+        snprintf(title, sizeof title, "%s: forward flight, %s trim", rf.name, mode == QP_TRIM_THRUST ? "thrust" : mode == QP_TRIM_WINDTUNNEL ? "wind-tunnel" : "prescribed");
+        if (svg_write(plot, title, p, 3, 3)) {
+            fprintf(stderr, "qoptr: --plot: cannot write '%s'\n", plot);
+            return 1;
+        }
+    }
+    return 0;
+}
