@@ -18,6 +18,16 @@ static int parse_hub(const char *s, qp_hub_kind *k)
     return 0;
 }
 
+/* Simple propulsive trim: the rotor carries the weight W and the drag of an equivalent flat plate,
+ * so the tip-path plane tilts forward by atan(D / W) and the thrust is sqrt(W^2 + D^2). (The full
+ * vehicle trim with tail rotor and moments belongs to the vehicle model.) */
+static void propulsive(double rho, double v, double f, double w, double *thrust, double *alpha_tpp)
+{
+    double drag = 0.5 * rho * v * v * f;
+    *thrust = sqrt(w * w + drag * drag);
+    *alpha_tpp = atan2(drag, w);
+}
+
 static void print_json(const qp_forward_op *op, const qp_forward_result *r, qp_status st, int trim_it)
 {
     printf("{");
@@ -72,13 +82,14 @@ int cmd_forward(int argc, char **argv)
         fprintf(stderr, "qoptr: --rotor: %s has no [hub] section (needed for forward flight)\n", path);
         return CLI_USAGE;
     }
-    double speed = NAN, thrust = NAN, coll = NAN, atpp = 0, shaft = 0, c1c = 0, c1s = 0, rpm = rf.op.rotor_speed_rpm;
+    double fp = 0, speed = NAN, thrust = NAN, coll = NAN, atpp = 0, shaft = 0, c1c = 0, c1s = 0, rpm = rf.op.rotor_speed_rpm;
     bool has_speed = cli_get(&a, "--speed-mps") != NULL, has_t = cli_get(&a, "--thrust-n") != NULL;
     bool has_c = cli_get(&a, "--collective-deg") != NULL;
     if ((has_speed && !cli_number(&a, "--speed-mps", &speed, true)) || (has_t && !cli_number(&a, "--thrust-n", &thrust, true)) ||
         (has_c && !cli_number(&a, "--collective-deg", &coll, true)) || !cli_number(&a, "--alpha-tpp-deg", &atpp, false) ||
         !cli_number(&a, "--shaft-deg", &shaft, false) || !cli_number(&a, "--cyclic-1c-deg", &c1c, false) ||
-        !cli_number(&a, "--cyclic-1s-deg", &c1s, false) || !cli_number(&a, "--rpm", &rpm, false))
+        !cli_number(&a, "--cyclic-1s-deg", &c1s, false) || !cli_number(&a, "--rpm", &rpm, false) ||
+        !cli_number(&a, "--flat-plate-m2", &fp, false))
         return CLI_USAGE;
     const char *inflow = cli_get(&a, "--inflow"), *trim = cli_get(&a, "--trim"), *hub = cli_get(&a, "--hub");
     const char *sweep = cli_get(&a, "--sweep-speed-mps"), *plot = cli_get(&a, "--plot");
@@ -145,10 +156,15 @@ int cmd_forward(int argc, char **argv)
     qp_forward_ws ws;
     if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
     qp_forward_result r;
+    if (fp < 0 || (fp > 0 && mode != QP_TRIM_THRUST)) {
+        fprintf(stderr, "qoptr: --flat-plate-m2: needs a non-negative area and --thrust-n (thrust trim)\n");
+        return CLI_USAGE;
+    }
     if (!sweep) {
         op.speed_m_s = (qp_real)speed;
-        qp_status st = qp_forward_trim(&rot, &h, &op, mode, (qp_real)(has_t ? thrust : 1.0), (qp_real)(atpp * D2R), &ws,
-                                       &r, &d);
+        double tt = has_t ? thrust : 1.0, at = atpp * D2R;
+        if (fp > 0) propulsive(op.air.density_kg_m3, speed, fp, thrust, &tt, &at);
+        qp_status st = qp_forward_trim(&rot, &h, &op, mode, (qp_real)tt, (qp_real)at, &ws, &r, &d);
         if (QP_IS_ERROR(st)) {
             fprintf(stderr, "qoptr: forward: %s%s%s\n", qp_status_str(st), d.field ? ": " : "", d.field ? d.field : "");
             return CLI_USAGE;
@@ -192,18 +208,23 @@ int cmd_forward(int argc, char **argv)
         if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
         for (int i = 0; i < n; i++) {
             o.speed_m_s = (qp_real)(v0 + (v1 - v0) * i / (n - 1));
-            qp_status st = qp_forward_trim(&rot, &h, &o, mode, (qp_real)(has_t ? thrust : 1.0), (qp_real)(atpp * D2R), &ws, &r, &d);
+            double tt = has_t ? thrust : 1.0, at = atpp * D2R;
+            if (fp > 0) propulsive(o.air.density_kg_m3, o.speed_m_s, fp, thrust, &tt, &at);
+            qp_status st = qp_forward_trim(&rot, &h, &o, mode, (qp_real)tt, (qp_real)at, &ws, &r, &d);
             if (QP_IS_ERROR(st)) {
                 fprintf(stderr, "qoptr: forward at %.2f m/s (%s): %s\n", (double)o.speed_m_s, forward_inflow_name(o.inflow),
                         qp_status_str(st));
                 if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
                 continue;
             }
-            int k = cnt[mi]++;
+            /* outside a model's validity (Mangler-Squire below mu 0.1): printed, not plotted */
+            int k = (st & QP_WARN_MODEL_RANGE) ? -1 : cnt[mi]++;
+            if (k >= 0) {
             xs[mi][k] = o.speed_m_s;
             pw[mi][k] = r.power_w;
             blat[mi][k] = r.beta_1s_rad / D2R;
             blong[mi][k] = r.beta_1c_rad / D2R;
+            }
             if (json) {
                 printf("%s{", first ? "" : ", ");
                 json_str(stdout, "inflow", forward_inflow_name(o.inflow), true);

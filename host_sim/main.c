@@ -19,7 +19,7 @@ static void usage(FILE *f)
             "              [--inflow uniform|glauert|coleman|drees|payne|white-blake|pitt-peters|pitt-peters-moments|\n"
             "              mangler-squire|howlett] [--trim prescribed|thrust|windtunnel] [--alpha-tpp-deg A]\n"
             "              [--shaft-deg S] [--cyclic-1c-deg C] [--cyclic-1s-deg S] [--hub articulated|teeter-soft|\n"
-            "              teeter-stiff] [--rpm N] [--json] [--all-inflow] [--plot F.svg]\n");
+            "              teeter-stiff] [--rpm N] [--flat-plate-m2 F] [--json] [--all-inflow] [--plot F.svg]\n");
 }
 
 int main(int argc, char **argv)

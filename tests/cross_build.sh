@@ -12,6 +12,9 @@ check() { # name a b tol
 }
 fm() { "$1" hover --rotor host_sim/rotors/baseline_700.ini --thrust-n 82.42 --json | sed 's/.*"fm": \([^,]*\),.*/\1/'; }
 check baseline_fm "$(fm $f)" "$(fm $d)" 0.001
+pw() { "$1" forward --rotor host_sim/rotors/ch47_model.ini --speed-mps 20 --thrust-n 354 --flat-plate-m2 0.02 --json | sed 's/.*"power_w": \([^,]*\),.*/\1/'; }
+pf=$(pw $f); pd=$(pw $d)
+check forward_power_rel "$(awk -v a="$pf" -v b="$pd" 'BEGIN { printf "%.6f", (a - b) / b }')" 0 0.01
 kh=../shared/validation/knight_hefner_tn626.csv
 if [ -f "$kh" ]; then
   $f validate-kh --data "$kh" --csv > build/kh_float.csv

@@ -5,7 +5,7 @@
 #include "qp_hover.h"
 
 #ifndef QP_MAX_AZIMUTH
-#define QP_MAX_AZIMUTH 72 /**< azimuth steps per revolution, upper bound */
+#define QP_MAX_AZIMUTH 144 /**< azimuth steps per revolution, upper bound */
 /**
  * Mangler-Squire induced inflow at (r, psi) for a mix w1 of type I and 1 - w1 of type III, with
  * even harmonics up to n = 12 (1 % accuracy to r = 0.95). v = sqrt(mu^2 + mu_z^2); disk angle of
@@ -48,6 +48,7 @@ typedef struct {
     qp_real lag_damper_nms_rad; /**< C_z, may be 0 */
     qp_real precone_rad;        /**< beta_p */
     qp_real undersling_r;       /**< e_us / R (teetering) */
+    bool no_lag;                /**< articulated: flap only (lag held at zero) */
 } qp_hub_def;
 
 /** Operating state and controls. Angles in radians. */
@@ -60,7 +61,7 @@ typedef struct {
     bool tip_loss;
     qp_airfoil_options aero;
     qp_air air;
-    uint8_t n_azimuth;          /**< 12..QP_MAX_AZIMUTH, a multiple of 4 */
+    uint8_t n_azimuth;          /**< 12..QP_MAX_AZIMUTH, a multiple of 4 (AB2 error ~ 1/n^2) */
 } qp_forward_op;
 
 /** Workspace: periodic blade state, inflow and tip-loss angle history (warm start). */

@@ -246,18 +246,21 @@ static void derivs(fctx *c, unsigned k, qp_real cp, qp_real sp, const qp_real *x
     if (hd->kind == QP_HUB_ARTICULATED) {
         /* one blade stands for all: the blades are identical and equally spaced */
         qp_real e = hd->flap_hinge_r;
-        blade_loads(c, cp, sp, k, x[0], x[1], x[2], x[3], e, &b1, rec, wgt);
+        qp_real zl = hd->no_lag ? QP_C(0.0) : x[2], dzl = hd->no_lag ? QP_C(0.0) : x[3];
+        blade_loads(c, cp, sp, k, x[0], x[1], zl, dzl, e, &b1, rec, wgt);
         qp_real mf = (b1.fzr - e * R * b1.fz) - x[0] * (b1.frr - e * R * b1.fr);
-        qp_real ml = (b1.fxr - el * R * b1.fx) - x[2] * (b1.frr - el * R * b1.fr);
+        qp_real ml = (b1.fxr - el * R * b1.fx) - zl * (b1.frr - el * R * b1.fr);
         dx[0] = x[1];
-        dx[1] = -c->nu_b2 * x[0] + QP_C(2.0) * (h->i_cor_kg_m2 / h->i_b_kg_m2) * x[0] * x[3] +
+        dx[1] = -c->nu_b2 * x[0] + QP_C(2.0) * (h->i_cor_kg_m2 / h->i_b_kg_m2) * x[0] * dzl +
                 hd->flap_spring_nm_rad / (h->i_b_kg_m2 * w2) * hd->precone_rad + mf / (h->i_b_kg_m2 * w2);
-        dx[2] = x[3];
-        dx[3] = -h->nu_z2 * x[2] - QP_C(2.0) * (h->i_cor_kg_m2 / h->i_z_kg_m2) * x[0] * x[1] -
-                hd->lag_damper_nms_rad / (h->i_z_kg_m2 * c->omega) * x[3] + ml / (h->i_z_kg_m2 * w2);
+        if (!hd->no_lag) {
+            dx[2] = x[3];
+            dx[3] = -h->nu_z2 * x[2] - QP_C(2.0) * (h->i_cor_kg_m2 / h->i_z_kg_m2) * x[0] * x[1] -
+                    hd->lag_damper_nms_rad / (h->i_z_kg_m2 * c->omega) * x[3] + ml / (h->i_z_kg_m2 * w2);
+        }
         if (rec) {
             c->beta_h[k] = x[0];
-            c->zeta_sum += x[2] * wgt;
+            c->zeta_sum += zl * wgt;
             c->lag_moment_h[k] = ml;
         }
         return;
@@ -317,6 +320,36 @@ static void revolution(fctx *c, const qp_real *x0, qp_real *x1, bool rec)
     for (unsigned j = 0; j < ns; j++) x1[j] = x[j];
 }
 
+/* Dense solve for the Newton steps (n <= 7, partial pivoting). */
+static bool solve_dense(unsigned n, qp_real a[MAX_STATE + 1][MAX_STATE + 1], qp_real *b)
+{
+    for (unsigned col = 0; col < n; col++) {
+        unsigned piv = col;
+        for (unsigned r = col + 1; r < n; r++)
+            if (qp_fabs(a[r][col]) > qp_fabs(a[piv][col])) piv = r;
+        if (qp_fabs(a[piv][col]) < QP_C(1e-20)) return false;
+        for (unsigned k = 0; k < n; k++) {
+            qp_real t = a[col][k];
+            a[col][k] = a[piv][k];
+            a[piv][k] = t;
+        }
+        qp_real t = b[col];
+        b[col] = b[piv];
+        b[piv] = t;
+        for (unsigned r = col + 1; r < n; r++) {
+            qp_real f = a[r][col] / a[col][col];
+            for (unsigned k = col; k < n; k++) a[r][k] -= f * a[col][k];
+            b[r] -= f * b[col];
+        }
+    }
+    for (int r = (int)n - 1; r >= 0; r--) {
+        qp_real acc = b[r];
+        for (unsigned k = (unsigned)r + 1; k < n; k++) acc -= a[r][k] * b[k];
+        b[r] = acc / a[r][r];
+    }
+    return true;
+}
+
 /* Solve (J - I) dx = -g for small dense systems (Gaussian elimination with partial pivoting). */
 static bool solve_linear(unsigned n, qp_real a[MAX_STATE][MAX_STATE], qp_real *b)
 {
@@ -347,43 +380,6 @@ static bool solve_linear(unsigned n, qp_real a[MAX_STATE][MAX_STATE], qp_real *b
         b[r] = s / a[r][r];
     }
     return true;
-}
-
-/* Periodic state by Newton shooting on x -> Phi(x) (finite-difference Jacobian). Works with zero
- * lag damping, where marching revolutions would never settle. Worst case SHOOT_MAX (n_state + 1)
- * revolutions. Returns QP_WARN_NOT_CONVERGED if the bound is hit. */
-static qp_status shoot(fctx *c, qp_real *x, unsigned *revs)
-{
-    unsigned ns = c->n_state;
-    qp_real phi[MAX_STATE];
-    for (unsigned it = 0; it < SHOOT_MAX; it++) {
-        revolution(c, x, phi, false);
-        (*revs)++;
-        qp_real g[MAX_STATE], gmax = QP_C(0.0);
-        for (unsigned j = 0; j < ns; j++) {
-            g[j] = phi[j] - x[j];
-            gmax = qp_max(gmax, qp_fabs(g[j]));
-        }
-        if (!qp_finite(gmax)) return QP_ERR_NO_SOLUTION;
-        if (gmax < SHOOT_TOL) return QP_OK;
-        qp_real J[MAX_STATE][MAX_STATE];
-        for (unsigned j = 0; j < ns; j++) {
-            qp_real xp[MAX_STATE], pp[MAX_STATE];
-            qp_real h = QP_C(1e-3) * qp_max(QP_C(1.0), qp_fabs(x[j]));
-            for (unsigned m = 0; m < ns; m++) xp[m] = x[m];
-            xp[j] += h;
-            revolution(c, xp, pp, false);
-            (*revs)++;
-            for (unsigned m = 0; m < ns; m++) J[m][j] = (pp[m] - phi[m]) / h - (m == j ? QP_C(1.0) : QP_C(0.0));
-        }
-        for (unsigned j = 0; j < ns; j++) g[j] = -g[j];
-        if (!solve_linear(ns, J, g)) return QP_WARN_NOT_CONVERGED;
-        for (unsigned j = 0; j < ns; j++) {
-            qp_real step = qp_clamp(g[j], QP_C(-0.2), QP_C(0.2)); /* bounded Newton step (rad) */
-            x[j] += step;
-        }
-    }
-    return QP_WARN_NOT_CONVERGED;
 }
 
 /* Mangler-Squire coefficients at radius r for the mix w1 type I + (1 - w1) type III:
@@ -474,7 +470,10 @@ static qp_status set_inflow(fctx *c, qp_real ct, qp_real cmx, qp_real cmy, const
         qp_real V = qp_sqrt(mu * mu + c->mu_z * c->mu_z);
         if (mu < QP_C(0.1)) st |= QP_WARN_MODEL_RANGE;
         V = qp_max(V, QP_C(0.02));
-        c->ms_scale = QP_C(2.0) * ct / V;
+        /* 2 CT / V scales the distribution; written as 4 lambda0 so its disk mean is the momentum
+         * inflow being solved for (the two agree once converged, up to V against V_T). */
+        c->ms_scale = QP_C(4.0) * c->lambda0;
+        (void)ct;
         qp_real sa = qp_sin(op->shaft_angle_rad);
         qp_real X = qp_sqrt((QP_C(1.0) - sa) / (QP_C(1.0) + sa));
         /* fit w1 (type I) to the azimuthal mean thrust distribution of the last pass */
@@ -513,6 +512,8 @@ static qp_status check_op(const qp_forward_op *op, qp_diag *d)
     if (op->rotor_speed_rpm < QP_C(1.0) || op->rotor_speed_rpm > QP_C(100000.0)) return fail(d, "rotor_speed_rpm", QP_ERR_RANGE);
     if (!qp_finite(op->speed_m_s)) return fail(d, "speed_m_s", QP_ERR_NONFINITE);
     if (op->speed_m_s < QP_C(0.0)) return fail(d, "speed_m_s", QP_ERR_RANGE);
+    /* advance ratio above 1: beyond what this blade model (no radial flow, rigid blade) covers */
+    if (op->speed_m_s > op->rotor_speed_rpm * QP_PI / QP_C(30.0) * QP_C(20.0)) return fail(d, "speed_m_s", QP_ERR_RANGE);
     const qp_real *a[4] = {&op->shaft_angle_rad, &op->collective_rad, &op->cyclic_1c_rad, &op->cyclic_1s_rad};
     const char *n[4] = {"shaft_angle_rad", "collective_rad", "cyclic_1c_rad", "cyclic_1s_rad"};
     for (int i = 0; i < 4; i++) {
@@ -531,18 +532,23 @@ static qp_status check_op(const qp_forward_op *op, qp_diag *d)
     return QP_OK;
 }
 
-/* Periodic solution for a given lambda0 (loads recorded over the periodic revolution). */
-static qp_status periodic_pass(fctx *c, qp_forward_ws *ws, unsigned *revs)
+static bool cold_marched(const qp_forward_ws *ws) { return ws->warm; }
+
+/* One recorded revolution from x0 at mean inflow l0: inflow parameters set from l0 and the
+ * lagged loads (ct, cmx, cmy, dct), accumulators reset. Returns the momentum residual. */
+static qp_status eval_rev(fctx *c, const qp_real *x0, qp_real l0, const qp_real *lag, const qp_real *dct, qp_real *x1,
+                          qp_real *g_momentum, qp_real *w1)
 {
-    qp_status s = shoot(c, ws->x, revs);
+    c->lambda0 = l0;
+    qp_status s = set_inflow(c, lag[0], lag[1], lag[2], dct, w1);
     if (QP_IS_ERROR(s)) return s;
     c->ct = c->ch = c->cy = c->cq = c->cmx = c->cmy = c->cpi_ind = c->cpo = c->zeta_sum = QP_C(0.0);
     for (unsigned i = 0; i < c->rot->n; i++) c->phi_sum[i] = c->dct_r[i] = QP_C(0.0);
     c->st = QP_OK;
-    qp_real x1[MAX_STATE];
-    revolution(c, ws->x, x1, true);
-    (*revs)++;
+    revolution(c, x0, x1, true);
     if (QP_IS_ERROR(c->st)) return c->st;
+    qp_real v = qp_sqrt(c->mu_x * c->mu_x + (c->mu_z + l0) * (c->mu_z + l0));
+    *g_momentum = l0 - c->ct / (QP_C(2.0) * qp_max(v, QP_C(1e-4)));
     return s | c->st;
 }
 
@@ -566,6 +572,8 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     if (rotor == NULL || hub == NULL || op == NULL || ws == NULL || out == NULL) return QP_ERR_NULL;
     qp_status s = check_op(op, diag);
     if (s != QP_OK) return s;
+    if (op->speed_m_s > op->rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m)
+        return fail(diag, "speed_m_s", QP_ERR_RANGE); /* mu > 1 */
     fctx c;
     memset(&c, 0, sizeof c);
     c.rot = rotor;
@@ -577,7 +585,8 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     c.mu_x = op->speed_m_s * qp_cos(op->shaft_angle_rad) / c.vt;
     c.mu_z = op->speed_m_s * qp_sin(op->shaft_angle_rad) / c.vt;
     c.n_psi = op->n_azimuth;
-    c.n_state = hub->def.kind == QP_HUB_ARTICULATED ? 4u : hub->def.kind == QP_HUB_TEETER_SOFT ? 6u : 2u;
+    c.n_state = hub->def.kind == QP_HUB_ARTICULATED ? (hub->def.no_lag ? 2u : 4u)
+                : hub->def.kind == QP_HUB_TEETER_SOFT ? 6u : 2u;
     qp_real w2 = c.omega * c.omega;
     c.nu_b2 = hub->nu_b2 + hub->def.flap_spring_nm_rad / (hub->i_b_kg_m2 * w2);
     c.nu_bt2 = hub->nu_bt2 + (hub->i_bt_kg_m2 > QP_C(0.0) ? hub->def.flap_spring_nm_rad / (hub->i_bt_kg_m2 * w2) : QP_C(0.0));
@@ -606,55 +615,126 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     update_tip_loss(&c, ws);
     unsigned revs = 0, it;
     qp_status warn = QP_OK;
-    /* secant on R(l0) = l0 - CT(l0) / (2 sqrt(mu^2 + (mu_z + l0)^2)) */
-    qp_real la = ws->lambda0, ra = QP_C(0.0), lb = QP_C(0.0), rb = QP_C(0.0);
-    qp_real ct = QP_C(0.0), cmx = QP_C(0.0), cmy = QP_C(0.0), w1 = ws->ms_w1;
+    /*
+     * Newton on z = (blade state at psi = 0, lambda0) with residuals (one-revolution map minus
+     * state, momentum balance): the periodic orbit and the mean inflow converge together, with a
+     * finite-difference Jacobian (n_state + 1 extra revolutions per iteration). Works with zero
+     * lag damping, where marching revolutions would never settle. Loads that shape the inflow
+     * (CT for Mangler-Squire's fit, moments for Pitt-Peters) and the tip-loss angles lag by one
+     * iteration. Worst case SHOOT_MAX iterations of n_state + 2 revolutions.
+     */
+    unsigned ns = c.n_state, nz = ns + 1;
+    qp_real z[MAX_STATE + 1], lag[3] = {QP_C(2.0) * ws->lambda0 * ws->lambda0, QP_C(0.0), QP_C(0.0)}, w1 = ws->ms_w1;
     qp_real dct[QP_MAX_STATIONS];
-    bool have_loads = false, have_a = false;
-    for (it = 0; it < INFLOW_MAX; it++) {
-        qp_real l = it == 0 ? la : lb;
-        c.lambda0 = l;
-        s = set_inflow(&c, have_loads ? ct : QP_C(2.0) * l * l, cmx, cmy, have_loads ? dct : NULL, &w1);
-        if (QP_IS_ERROR(s)) return s;
-        warn |= s;
-        s = periodic_pass(&c, ws, &revs);
-        if (QP_IS_ERROR(s)) return s;
-        ct = c.ct;
-        cmx = c.cmx;
-        cmy = c.cmy;
+    for (unsigned j = 0; j < ns; j++) z[j] = ws->x[j];
+    z[ns] = ws->lambda0;
+    bool have_dct = false, done = false;
+    qp_real x1[MAX_STATE], g[MAX_STATE + 1], gm, gnorm = QP_C(0.0);
+    if (!cold_marched(ws)) {
+        /* cold start: march a few revolutions (relaxing lambda0 toward momentum) to enter the
+         * basin of the Newton iteration; the flap motion settles within them (aerodynamic damping) */
+        for (unsigned k = 0; k < 4; k++) {
+            s = eval_rev(&c, z, z[ns], lag, have_dct ? dct : NULL, x1, &gm, &w1);
+            revs++;
+            if (QP_IS_ERROR(s)) {
+                ws->warm = false;
+                return fail(diag, "airfoil", s);
+            }
+            for (unsigned j = 0; j < ns; j++) z[j] = qp_finite(x1[j]) ? qp_clamp(x1[j], QP_C(-0.5), QP_C(0.5)) : QP_C(0.0);
+            if (qp_finite(gm)) z[ns] -= QP_C(0.5) * qp_clamp(gm, QP_C(-0.05), QP_C(0.05));
+            lag[0] = c.ct;
+            lag[1] = c.cmx;
+            lag[2] = c.cmy;
+            for (unsigned i = 0; i < rotor->n; i++) {
+                dct[i] = c.dct_r[i];
+                ws->phi_avg[i] = c.phi_sum[i];
+            }
+            have_dct = true;
+            update_tip_loss(&c, ws);
+        }
+    }
+    bool have_eval = false;
+    for (it = 0; it < SHOOT_MAX + 4 && !done; it++) {
+        if (!have_eval) {
+            s = eval_rev(&c, z, z[ns], lag, have_dct ? dct : NULL, x1, &gm, &w1);
+            revs++;
+            if (QP_IS_ERROR(s)) {
+                ws->warm = false;
+                return fail(diag, "airfoil", s);
+            }
+        }
+        have_eval = false;
+        qp_real gmax = QP_C(0.0);
+        for (unsigned j = 0; j < ns; j++) {
+            g[j] = x1[j] - z[j];
+            gmax = qp_max(gmax, qp_fabs(g[j]));
+        }
+        g[ns] = gm;
+        if (!qp_finite(gmax) || !qp_finite(gm)) {
+            ws->warm = false;
+            return fail(diag, "solution", QP_ERR_NO_SOLUTION);
+        }
+        gnorm = gmax + QP_C(10.0) * qp_fabs(gm);
+        /* the recorded revolution's loads shape the next inflow and tip loss */
+        lag[0] = c.ct;
+        lag[1] = c.cmx;
+        lag[2] = c.cmy;
         for (unsigned i = 0; i < rotor->n; i++) {
             dct[i] = c.dct_r[i];
             ws->phi_avg[i] = c.phi_sum[i];
         }
-        have_loads = true;
-        update_tip_loss(&c, ws);
-        qp_real v = qp_sqrt(c.mu_x * c.mu_x + (c.mu_z + l) * (c.mu_z + l));
-        qp_real res = l - ct / (QP_C(2.0) * qp_max(v, QP_C(1e-4)));
-        if (qp_fabs(res) < INFLOW_TOL && (s & QP_WARN_NOT_CONVERGED) == 0) {
+        have_dct = true;
+        if (gmax < SHOOT_TOL && qp_fabs(gm) < INFLOW_TOL) {
             warn |= s;
+            done = true;
             break;
         }
-        qp_real next;
-        if (!have_a) {
-            /* first step: fixed-point value, damped toward the current one */
-            next = l - res * QP_C(0.5);
-            la = l;
-            ra = res;
-            have_a = true;
-        } else {
-            qp_real den = res - ra;
-            next = qp_fabs(den) > QP_C(1e-14) ? l - res * (l - la) / den : l - QP_C(0.5) * res;
-            la = l;
-            ra = res;
+        if (it == SHOOT_MAX + 3) break;
+        update_tip_loss(&c, ws);
+        qp_real Jfull[MAX_STATE + 1][MAX_STATE + 1];
+        for (unsigned j = 0; j < nz; j++) {
+            qp_real zp[MAX_STATE + 1], xp[MAX_STATE], gp;
+            for (unsigned m = 0; m < nz; m++) zp[m] = z[m];
+            qp_real h = j < ns ? QP_C(1e-3) * qp_max(QP_C(1.0), qp_fabs(z[j])) : QP_C(1e-3) * qp_max(QP_C(0.01), qp_fabs(z[j]));
+            zp[j] += h;
+            qp_real wtmp = w1;
+            s = eval_rev(&c, zp, zp[ns], lag, dct, xp, &gp, &wtmp);
+            revs++;
+            if (QP_IS_ERROR(s)) {
+                ws->warm = false;
+                return fail(diag, "airfoil", s);
+            }
+            for (unsigned m = 0; m < ns; m++) Jfull[m][j] = ((xp[m] - zp[m]) - g[m]) / h;
+            Jfull[ns][j] = (gp - g[ns]) / h;
         }
-        /* keep the mean inflow physical and the step bounded */
-        next = qp_clamp(next, l - QP_C(0.05), l + QP_C(0.05));
-        if (c.mu_z + next < QP_C(-0.5)) next = QP_C(-0.5) - c.mu_z;
-        lb = next;
-        rb = res;
-        if (it == INFLOW_MAX - 1) warn |= QP_WARN_NOT_CONVERGED;
+        qp_real bvec[MAX_STATE + 1];
+        for (unsigned m = 0; m < nz; m++) bvec[m] = -g[m];
+        if (!solve_dense(nz, Jfull, bvec)) {
+            warn |= QP_WARN_NOT_CONVERGED;
+            break;
+        }
+        /* damped step: halve until the residual decreases (at most 3 halvings) */
+        qp_real t = QP_C(1.0), zt[MAX_STATE + 1];
+        for (unsigned ls = 0; ls < 4; ls++, t *= QP_C(0.5)) {
+            for (unsigned j = 0; j < ns; j++) zt[j] = z[j] + t * qp_clamp(bvec[j], QP_C(-0.2), QP_C(0.2));
+            zt[ns] = z[ns] + t * qp_clamp(bvec[ns], QP_C(-0.05), QP_C(0.05));
+            if (c.mu_z + zt[ns] < QP_C(-0.5)) zt[ns] = QP_C(-0.5) - c.mu_z;
+            s = eval_rev(&c, zt, zt[ns], lag, dct, x1, &gm, &w1);
+            revs++;
+            if (QP_IS_ERROR(s)) {
+                ws->warm = false;
+                return fail(diag, "airfoil", s);
+            }
+            qp_real gt = QP_C(0.0);
+            for (unsigned j = 0; j < ns; j++) gt = qp_max(gt, qp_fabs(x1[j] - zt[j]));
+            gt += QP_C(10.0) * qp_fabs(gm);
+            if (qp_finite(gt) && (gt < gnorm || ls == 3)) break;
+        }
+        for (unsigned j = 0; j < nz; j++) z[j] = zt[j];
+        have_eval = true;
     }
-    (void)rb;
+    if (!done) warn |= QP_WARN_NOT_CONVERGED;
+    for (unsigned j = 0; j < ns; j++) ws->x[j] = z[j];
     ws->lambda0 = c.lambda0;
     ws->ms_w1 = c.ms_w1;
     ws->warm = true;
@@ -704,13 +784,13 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     o.lag_mean_rad = c.zeta_sum;
     o.ms_weight_type1 = op->inflow == QP_INFLOW_MANGLER_SQUIRE ? c.ms_w1 : QP_C(0.0);
     o.revolutions = (uint16_t)revs;
-    o.inflow_iterations = (uint16_t)(it < INFLOW_MAX ? it + 1 : INFLOW_MAX);
+    o.inflow_iterations = (uint16_t)(it + 1);
     const qp_real *chk[12] = {&o.ct, &o.ch, &o.cy, &o.cq, &o.cmx, &o.cmy, &o.power_w, &o.power_induced_w,
                               &o.power_profile_w, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad};
     for (int i = 0; i < 12; i++)
         if (!qp_finite(*chk[i])) {
             ws->warm = false;
-            return QP_ERR_NO_SOLUTION;
+            return fail(diag, "solution", QP_ERR_NO_SOLUTION);
         }
     *out = o;
     return warn;
@@ -733,44 +813,61 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
     if (s != QP_OK) return s;
     qp_real vt = o.rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m;
     qp_real ct_t = thrust_n / (o.air.density_kg_m3 * QP_PI * rotor->radius_m * rotor->radius_m * vt * vt);
-    unsigned nu = mode == QP_TRIM_THRUST ? 1u : 3u;
-    qp_real *u[3] = {&o.collective_rad, &o.cyclic_1c_rad, &o.cyclic_1s_rad};
+    /* unknowns and residuals: thrust trim (collective, shaft angle) -> (CT - target,
+     * shaft + beta_1c - alpha_TPP); wind tunnel (collective, cyclics) -> (CT - target, beta_1c, beta_1s) */
+    unsigned nu = mode == QP_TRIM_THRUST ? 2u : 3u;
+    qp_real *u[3] = {&o.collective_rad, mode == QP_TRIM_THRUST ? &o.shaft_angle_rad : &o.cyclic_1c_rad,
+                     &o.cyclic_1s_rad};
+    size_t off[3];
+    for (unsigned j = 0; j < 3; j++) off[j] = (size_t)((char *)u[j] - (char *)&o);
+    if (mode == QP_TRIM_THRUST) o.shaft_angle_rad = alpha_tpp_rad;
     qp_forward_result r;
     qp_status best_st = QP_OK;
     const qp_real tol_ct = QP_C(2e-4) * ct_t, tol_b = QP_C(2e-4);
     for (unsigned it = 0; it < 20; it++) {
-        if (mode == QP_TRIM_THRUST && it > 0) o.shaft_angle_rad = alpha_tpp_rad - r.beta_1c_rad;
-        if (mode == QP_TRIM_THRUST && it == 0) o.shaft_angle_rad = alpha_tpp_rad;
         s = qp_forward_solve(rotor, hub, &o, ws, &r, diag);
         if (QP_IS_ERROR(s)) return s;
         best_st = s;
-        qp_real res[3] = {r.ct - ct_t, r.beta_1c_rad, r.beta_1s_rad};
-        bool ok = qp_fabs(res[0]) < tol_ct;
-        if (mode == QP_TRIM_WINDTUNNEL) ok = ok && qp_fabs(res[1]) < tol_b && qp_fabs(res[2]) < tol_b;
-        if (mode == QP_TRIM_THRUST)
-            ok = ok && qp_fabs(o.shaft_angle_rad - (alpha_tpp_rad - r.beta_1c_rad)) < QP_C(1e-4);
+        qp_real res[3];
+        res[0] = r.ct - ct_t;
+        if (mode == QP_TRIM_THRUST) {
+            res[1] = o.shaft_angle_rad + r.beta_1c_rad - alpha_tpp_rad;
+            res[2] = QP_C(0.0);
+        } else {
+            res[1] = r.beta_1c_rad;
+            res[2] = r.beta_1s_rad;
+        }
+        bool ok = qp_fabs(res[0]) < tol_ct && qp_fabs(res[1]) < tol_b && qp_fabs(res[2]) < tol_b;
         if (ok) {
             *op = o;
             *out = r;
             return s;
         }
-        /* finite-difference Jacobian of the residuals in the controls */
+        /* finite-difference Jacobian of the residuals in the controls (warm-started solves) */
         qp_real J[MAX_STATE][MAX_STATE];
         for (unsigned j = 0; j < nu; j++) {
             qp_forward_op p = o;
             qp_real h = QP_C(0.2) * QP_DEG;
-            *((qp_real *)((char *)&p + ((char *)u[j] - (char *)&o))) += h;
+            *(qp_real *)((char *)&p + off[j]) += h;
             qp_forward_ws w2 = *ws;
             qp_forward_result rp;
             s = qp_forward_solve(rotor, hub, &p, &w2, &rp, diag);
             if (QP_IS_ERROR(s)) return s;
-            qp_real rr[3] = {rp.ct - ct_t, rp.beta_1c_rad, rp.beta_1s_rad};
+            qp_real rr[3];
+            rr[0] = rp.ct - ct_t;
+            if (mode == QP_TRIM_THRUST) {
+                rr[1] = p.shaft_angle_rad + rp.beta_1c_rad - alpha_tpp_rad;
+                rr[2] = QP_C(0.0);
+            } else {
+                rr[1] = rp.beta_1c_rad;
+                rr[2] = rp.beta_1s_rad;
+            }
             for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
         }
         qp_real dx[3] = {-res[0], -res[1], -res[2]};
         if (!solve_linear(nu, J, dx)) break;
         for (unsigned j = 0; j < nu; j++) *u[j] += qp_clamp(dx[j], QP_C(-3.0) * QP_DEG, QP_C(3.0) * QP_DEG);
-        if (qp_fabs(o.collective_rad) > QP_C(0.7)) break;
+        if (qp_fabs(o.collective_rad) > QP_C(0.7) || qp_fabs(o.shaft_angle_rad) > QP_C(0.7)) break;
     }
     *op = o;
     *out = r;

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include "qp_hover.h"
+#include "qp_forward.h"
 #include "qp_tables.h"
 #include "rotor_file.h"
 
@@ -53,6 +53,78 @@ __attribute__((noinline)) void bench_warmup_trim(qp_hover_ws *ws)
     if (qp_hover_trim(&rot, &rf.op, 82.42f, ws, &r, NULL, &d) >= 0) sink += r.power_w;
 }
 
+static rotor_file ch;
+static qp_rotor ch_rot;
+static qp_hub ch_hub;
+
+static int setup_forward(int n_psi, int n_r, qp_forward_op *op)
+{
+    char err[200];
+    if (rotor_file_load("host_sim/rotors/ch47_model.ini", &ch, err, sizeof err)) return -1;
+    ch.def.n_stations = (uint8_t)n_r;
+    qp_diag d;
+    if (qp_rotor_init(&ch.def, &ch_rot, &d) != QP_OK || qp_hub_init(&ch.hub, &ch_rot, &ch_hub, &d) != QP_OK) return -1;
+    memset(op, 0, sizeof *op);
+    op->rotor_speed_rpm = ch.op.rotor_speed_rpm;
+    op->air = ch.op.air;
+    op->tip_loss = true;
+    op->inflow = QP_INFLOW_DREES;
+    op->n_azimuth = (uint8_t)n_psi;
+    op->speed_m_s = 20.0f;
+    op->collective_rad = 0.14f;
+    return 0;
+}
+
+__attribute__((noinline)) void bench_target_revolution(qp_forward_op *op, qp_forward_ws *ws)
+{
+    /* a warm periodic pass at fixed controls: the revolution integrations of one solve */
+    qp_forward_result r;
+    qp_diag d;
+    if (qp_forward_solve(&ch_rot, &ch_hub, op, ws, &r, &d) >= 0) sink += r.power_w;
+}
+
+__attribute__((noinline)) void bench_target_forward_trim(qp_forward_op *op, qp_forward_ws *ws)
+{
+    qp_forward_result r;
+    qp_diag d;
+    if (qp_forward_trim(&ch_rot, &ch_hub, op, QP_TRIM_THRUST, 354.0f, 0.03f, ws, &r, &d) >= 0) sink += r.power_w;
+}
+
+static void bench_forward(int n_psi, int n_r)
+{
+    qp_forward_op op;
+    if (setup_forward(n_psi, n_r, &op)) return;
+    qp_forward_ws ws;
+    if (qp_forward_ws_reset(&ws) != QP_OK) return;
+    bench_target_revolution(&op, &ws); /* warm */
+    int m = 200;
+    double t0 = now_s();
+    for (int k = 0; k < m; k++) bench_target_revolution(&op, &ws);
+    double t1 = now_s();
+    printf("  forward solve %2d x %2d, warm:  %8.3f ms per call (%d revolutions)\n", n_psi, n_r, (t1 - t0) / m * 1e3,
+           ws.revolutions);
+    m = 20;
+    t0 = now_s();
+    for (int k = 0; k < m; k++) {
+        if (qp_forward_ws_reset(&ws) != QP_OK) return;
+        qp_forward_op o = op;
+        bench_target_forward_trim(&o, &ws);
+    }
+    t1 = now_s();
+    printf("  forward trim %2d x %2d, cold:   %8.3f ms per call\n", n_psi, n_r, (t1 - t0) / m * 1e3);
+    /* flight-code pattern: retrim as the speed changes by 0.5 m/s, from the previous state */
+    qp_forward_op o = op;
+    m = 40;
+    t0 = now_s();
+    for (int k = 0; k < m; k++) {
+        o.speed_m_s = 20.0f + 0.5f * (qp_real)(k % 4);
+        bench_target_forward_trim(&o, &ws);
+    }
+    t1 = now_s();
+    printf("  forward trim %2d x %2d, warm:   %8.3f ms per call\n", n_psi, n_r, (t1 - t0) / m * 1e3);
+    printf("  forward workspace %zu B, hub %zu B\n", sizeof(qp_forward_ws), sizeof(qp_hub));
+}
+
 int main(int argc, char **argv)
 {
     char err[200];
@@ -69,6 +141,18 @@ int main(int argc, char **argv)
         if (!strcmp(argv[2], "lookup1000")) bench_target_lookup1000();
         else if (!strcmp(argv[2], "solve-cold")) bench_target_solve(&ws);
         else if (!strcmp(argv[2], "trim-cold")) bench_target_trim(&ws, 82.42f);
+        else if (!strncmp(argv[2], "forward", 7)) {
+            int big = strstr(argv[2], "36") != NULL;
+            qp_forward_op op;
+            if (setup_forward(big ? 36 : 24, big ? 40 : 20, &op)) return 1;
+            qp_forward_ws fws;
+            if (qp_forward_ws_reset(&fws) != QP_OK) return 1;
+            if (strstr(argv[2], "trim")) bench_target_forward_trim(&op, &fws);
+            else {
+                bench_warmup_trim(&ws);
+                bench_target_revolution(&op, &fws);
+            }
+        }
         else if (!strcmp(argv[2], "trim-warm")) {
             bench_warmup_trim(&ws); /* previous trim at 82.42 N (not counted) */
             bench_target_trim(&ws, 83.5f);
@@ -114,6 +198,8 @@ int main(int argc, char **argv)
     }
     t1 = now_s();
     printf("  hover trim, warm start:    %8.2f us per call\n", (t1 - t0) / m * 1e6);
+    bench_forward(36, 40);
+    bench_forward(24, 20);
     printf("  workspace sizes: qp_rotor %zu B, qp_hover_ws %zu B, qp_hover_result %zu B, stations %zu B\n",
            sizeof(qp_rotor), sizeof(qp_hover_ws), sizeof(qp_hover_result), sizeof(qp_hover_stations));
     return 0;
