@@ -43,8 +43,19 @@ int cmd_hover(int argc, char **argv);
 int cmd_validate_kh(int argc, char **argv);
 int cmd_optimize(int argc, char **argv);
 int cmd_forward(int argc, char **argv);
+int cmd_endurance(int argc, char **argv);
+int cmd_schedule(int argc, char **argv);
 
 
+
+/* Rotor-speed schedule of one condition (cmd_vehicle.c), for tests and tables. */
+typedef struct {
+    double rpm, power_w, power_nominal_w;
+    const char *binding;
+    qp_status status;
+} sched_result;
+int schedule_condition(const char *vehicle_path, double mass_kg, double speed_mps, double density_alt_m,
+                       double rpm_step, sched_result *out);
 
 /* Knight & Hefner validation rows (cmd_validate.c). */
 typedef struct {

@@ -19,7 +19,11 @@ static void usage(FILE *f)
             "              [--inflow uniform|glauert|coleman|drees|payne|white-blake|pitt-peters|pitt-peters-moments|\n"
             "              mangler-squire|howlett] [--trim prescribed|thrust|windtunnel] [--alpha-tpp-deg A]\n"
             "              [--shaft-deg S] [--cyclic-1c-deg C] [--cyclic-1s-deg S] [--hub articulated|teeter-soft|\n"
-            "              teeter-stiff] [--rpm N] [--flat-plate-m2 F] [--json] [--all-inflow] [--plot F.svg]\n");
+            "              teeter-stiff] [--rpm N] [--flat-plate-m2 F] [--json] [--all-inflow] [--plot F.svg]\n"
+            "  endurance   --vehicle FILE [--mass-kg M] [--speed-mps V] [--headwind-mps W] [--max-speed-mps V]\n"
+            "              [--json] [--plot F.svg]\n"
+            "  schedule    --vehicle FILE [--mass-kg M] [--speed-mps V] [--density-altitude-m H] [--rpm-step S]\n"
+            "              [--json] [--table FILE.csv|FILE.c]\n");
 }
 
 int main(int argc, char **argv)
@@ -34,6 +38,8 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "validate-kh") == 0) return cmd_validate_kh(argc, argv);
     if (strcmp(argv[1], "optimize") == 0) return cmd_optimize(argc, argv);
     if (strcmp(argv[1], "forward") == 0) return cmd_forward(argc, argv);
+    if (strcmp(argv[1], "endurance") == 0) return cmd_endurance(argc, argv);
+    if (strcmp(argv[1], "schedule") == 0) return cmd_schedule(argc, argv);
     fprintf(stderr, "qoptr: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_USAGE;

@@ -1,0 +1,73 @@
+/* Qoptr vehicle performance: electrical power required, endurance, range, rotor-speed schedule. */
+#ifndef QP_VEHICLE_H
+#define QP_VEHICLE_H
+
+#include "qp_forward.h"
+
+#ifndef QP_MAX_OCV_POINTS
+#define QP_MAX_OCV_POINTS 16
+#endif
+
+/** Vehicle data (see host_sim/vehicles/responder_700.ini for the file form). */
+typedef struct {
+    qp_real mass_kg;              /**< gross mass including payload */
+    qp_real flat_plate_m2;        /**< fuselage equivalent flat-plate drag area */
+    qp_real download_factor;      /**< main-rotor thrust / weight in hover (blockage), >= 1 */
+    qp_real tail_arm_m;           /**< main shaft to tail-rotor hub */
+    qp_real tail_gear_ratio;      /**< tail-rotor speed / main-rotor speed */
+    qp_real eff_gearbox, eff_motor, eff_esc; /**< drivetrain efficiencies (0, 1] */
+    qp_real avionics_w;           /**< electrical load besides the motor */
+    uint8_t cells;                /**< battery cells in series */
+    qp_real capacity_ah;
+    qp_real r_internal_ohm;       /**< pack resistance */
+    qp_real reserve_frac;         /**< unusable/landing reserve, fraction of capacity */
+    uint8_t n_ocv;                /**< open-circuit voltage per cell against state of charge */
+    qp_real ocv_soc[QP_MAX_OCV_POINTS], ocv_v[QP_MAX_OCV_POINTS];
+    qp_real rpm_min, rpm_max, rpm_nominal;
+    qp_real ct_sigma_max;         /**< blade-loading limit (stall margin) at the manoeuvre load factor */
+    qp_real load_factor;          /**< e.g. 1.3 g must remain trimmable */
+    qp_real tip_mach_max;         /**< advancing-tip Mach number limit */
+} qp_vehicle_def;
+
+/** Power breakdown at one condition. */
+typedef struct {
+    qp_real main_shaft_w, tail_shaft_w, shaft_w, electrical_w;
+    qp_real main_thrust_n, tail_thrust_n, collective_rad;
+    qp_status status;
+} qp_power;
+
+/**
+ * Validate a vehicle definition. @return QP_OK; QP_ERR_NULL; QP_ERR_NONFINITE / QP_ERR_CONFIG with
+ * the field named in diag.
+ */
+QP_MUST_CHECK qp_status qp_vehicle_validate(const qp_vehicle_def *v, qp_diag *diag);
+
+/**
+ * Electrical power required at airspeed V (level flight, climb rate via the hover module's
+ * axial term in hover only). Hover (V < 1 m/s): main rotor trimmed to weight x download factor by
+ * BEMT. Forward flight: main rotor trimmed by the forward-flight module to carry the weight and
+ * the fuselage drag (tip-path plane tilted by atan(D/W)). Tail rotor: trimmed in hover to the
+ * anti-torque thrust Q / arm. Electrical power = shaft / (gearbox motor ESC) + avionics.
+ * @param fws may be NULL for hover-only use; hws is required.
+ * @return warnings of the solves (QP_WARN_STALL when the weight cannot be carried); errors as
+ *         the solvers, QP_ERR_RANGE (diag) for a mass or speed outside the vehicle's range.
+ */
+QP_MUST_CHECK qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *main_rotor,
+                                         const qp_hub *hub, const qp_rotor *tail_rotor,
+                                         const qp_forward_op *op_template, qp_real mass_kg,
+                                         qp_real speed_m_s, qp_real climb_m_s, qp_hover_ws *hws,
+                                         qp_hover_ws *tail_ws, qp_forward_ws *fws, qp_power *out,
+                                         qp_diag *diag);
+
+/** Open-circuit pack voltage at a state of charge (0..1), linear in the table, clamped. */
+QP_MUST_CHECK qp_status qp_battery_ocv(const qp_vehicle_def *v, qp_real soc, qp_real *volts);
+
+/**
+ * Usable energy (J) from a state of charge, integrating the open-circuit voltage down to the
+ * reserve at a constant current for the given electrical power (internal-resistance loss
+ * included). 64 integration steps. @return QP_OK, QP_ERR_NULL, QP_ERR_RANGE.
+ */
+QP_MUST_CHECK qp_status qp_battery_usable_energy(const qp_vehicle_def *v, qp_real soc, qp_real power_w,
+                                                 qp_real *energy_j);
+
+#endif

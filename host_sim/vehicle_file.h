@@ -1,0 +1,18 @@
+/* Vehicle files: INI, units in key names; the main rotor comes from a rotor file. */
+#ifndef QP_VEHICLE_FILE_H
+#define QP_VEHICLE_FILE_H
+
+#include "qp_vehicle.h"
+#include "rotor_file.h"
+
+typedef struct {
+    qp_vehicle_def v;
+    rotor_file main;           /* main rotor (with its [hub] for forward flight) */
+    qp_rotor_def tail;         /* tail rotor */
+    char name[64];
+} vehicle_file;
+
+/* Parse; errors are "FILE:LINE: message". The rotor_file path is relative to the vehicle file. */
+int vehicle_file_load(const char *path, vehicle_file *vf, char *err, size_t errlen);
+
+#endif

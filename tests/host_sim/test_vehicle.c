@@ -1,0 +1,114 @@
+/* Vehicle model: validation, battery energy, power composition, rotor-speed schedule. */
+#include "qp_test.h"
+#include "cli.h"
+#include "vehicle_file.h"
+
+#define VEH "host_sim/vehicles/responder_700.ini"
+
+static void test_vehicle_file_and_validation(void)
+{
+    static vehicle_file vf;
+    char err[300];
+    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
+    CHECK(vf.v.cells == 12 && vf.v.n_ocv == 8);
+    qp_vehicle_def v = vf.v;
+    qp_diag d = {0};
+    v.mass_kg = NAN;
+    CHECK(qp_vehicle_validate(&v, &d) == QP_ERR_NONFINITE && d.field && !strcmp(d.field, "mass_kg"));
+    v = vf.v;
+    v.eff_motor = 1.5f;
+    CHECK(qp_vehicle_validate(&v, &d) == QP_ERR_CONFIG && d.field && !strcmp(d.field, "eff_motor"));
+    v = vf.v;
+    v.rpm_nominal = 5000;
+    CHECK(qp_vehicle_validate(&v, &d) == QP_ERR_CONFIG && d.field && !strcmp(d.field, "rpm_nominal"));
+    CHECK(vehicle_file_load("tests/host_sim/no_such.ini", &vf, err, sizeof err) != 0);
+}
+
+static void test_battery(void)
+{
+    qp_vehicle_def v;
+    memset(&v, 0, sizeof v);
+    v.cells = 1;
+    v.capacity_ah = 1.0f;
+    v.n_ocv = 2;
+    v.ocv_soc[0] = 0;
+    v.ocv_soc[1] = 1;
+    v.ocv_v[0] = 3.0f;
+    v.ocv_v[1] = 4.0f;
+    qp_real volts, e;
+    CHECK(qp_battery_ocv(&v, 0.25f, &volts) == QP_OK);
+    CHECK_NEAR(volts, 3.25, 1e-6);
+    CHECK(qp_battery_ocv(&v, 1.5f, &volts) == QP_WARN_MODEL_RANGE);
+    CHECK_NEAR(volts, 4.0, 1e-6);
+    /* no load loss: energy = mean OCV x charge = 3.5 V x 3600 C */
+    CHECK(qp_battery_usable_energy(&v, 1.0f, 0.0f, &e) == QP_OK);
+    CHECK_REL(e, 12600.0, 1e-5);
+    v.reserve_frac = 0.5f; /* from 1.0 down to 0.5: mean 3.75 V over 1800 C */
+    CHECK(qp_battery_usable_energy(&v, 1.0f, 0.0f, &e) == QP_OK);
+    CHECK_REL(e, 6750.0, 1e-5);
+    v.r_internal_ohm = 0.1f; /* a loaded pack delivers less */
+    qp_real e2;
+    CHECK(qp_battery_usable_energy(&v, 1.0f, 10.0f, &e2) == QP_OK);
+    CHECK(e2 < e && e2 > 0.8 * e);
+    CHECK(qp_battery_usable_energy(&v, 1.0f, -1.0f, &e2) == QP_ERR_RANGE);
+}
+
+static void test_power_composition(void)
+{
+    static vehicle_file vf;
+    char err[300];
+    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
+    qp_rotor mr, tr;
+    qp_hub hub;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&vf.main.def, &mr, &d) == QP_OK && qp_rotor_init(&vf.tail, &tr, &d) == QP_OK);
+    CHECK(qp_hub_init(&vf.main.hub, &mr, &hub, &d) == QP_OK);
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = 1500;
+    op.air = vf.main.op.air;
+    op.tip_loss = true;
+    op.inflow = QP_INFLOW_DREES;
+    op.n_azimuth = 36;
+    qp_hover_ws h1, h2;
+    qp_forward_ws fw;
+    CHECK(qp_hover_ws_reset(&h1) == QP_OK && qp_hover_ws_reset(&h2) == QP_OK && qp_forward_ws_reset(&fw) == QP_OK);
+    qp_power p;
+    CHECK(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, 8.0f, 0.0f, 0.0f, &h1, &h2, &fw, &p, &d) == QP_OK);
+    CHECK_REL(p.main_thrust_n, 8.0 * 9.80665 * 1.05, 1e-4);
+    CHECK_NEAR(p.main_shaft_w, 631.7, 1.0); /* the hover reference value (README) */
+    CHECK_REL(p.tail_thrust_n, p.main_shaft_w / (1500 * 3.14159265 / 30) / 0.95, 1e-4);
+    CHECK_REL(p.electrical_w, p.shaft_w / (0.95 * 0.90 * 0.97) + 15.0, 1e-5);
+    CHECK(p.tail_shaft_w > 0 && p.tail_shaft_w < 0.2 * p.main_shaft_w);
+    qp_power pf;
+    CHECK(!QP_IS_ERROR(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, 8.0f, 12.0f, 0.0f, &h1, &h2, &fw, &pf, &d)));
+    CHECK(pf.electrical_w < p.electrical_w); /* the bucket: less power at cruise than in hover */
+    CHECK(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, NAN, 0.0f, 0.0f, &h1, &h2, &fw, &p, &d) == QP_ERR_NONFINITE);
+    CHECK(d.field && !strcmp(d.field, "mass_kg"));
+}
+
+/* Issue acceptance: at 8 kg in hover the schedule picks the 1250 rpm floor (as the reference
+ * design's optimizer did) and saves power against 1500 rpm; a heavier vehicle at a higher
+ * density altitude needs a higher rotor speed. */
+static void test_schedule(void)
+{
+    sched_result s;
+    CHECK(schedule_condition(VEH, 8.0, 0.0, 0.0, 10.0, &s) == 0);
+    printf("  8 kg, sea level: %.0f rpm (%s), %.1f W against %.1f W at 1500 rpm\n", s.rpm, s.binding, s.power_w, s.power_nominal_w);
+    CHECK_NEAR(s.rpm, 1250, 0.5);
+    CHECK(!strcmp(s.binding, "rpm_min"));
+    CHECK(s.power_nominal_w - s.power_w > 20);
+    sched_result h;
+    CHECK(schedule_condition(VEH, 12.0, 0.0, 3000.0, 10.0, &h) == 0);
+    printf("  12 kg, 3000 m: %.0f rpm (%s), %.1f W\n", h.rpm, h.binding, h.power_w);
+    CHECK(h.rpm > 1300);
+}
+
+int main(void)
+{
+    QT_RUN(test_vehicle_file_and_validation);
+    QT_RUN(test_battery);
+    QT_RUN(test_power_composition);
+    QT_RUN(test_schedule);
+    return qt_done();
+}
