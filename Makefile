@@ -15,7 +15,7 @@ endif
 LDLIBS  := -lm
 
 CORE_SRC  := $(wildcard core/src/*.c)
-TABLE_SRC := $(wildcard tables/generated/*.c)
+TABLE_SRC := $(wildcard tables/generated/*.c) $(wildcard tables/maps/*.c)
 HOST_SRC  := $(filter-out host_sim/main.c,$(wildcard host_sim/*.c))
 LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(TABLE_SRC))
 HOST_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))

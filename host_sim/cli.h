@@ -45,6 +45,9 @@ int cmd_optimize(int argc, char **argv);
 int cmd_forward(int argc, char **argv);
 int cmd_endurance(int argc, char **argv);
 int cmd_schedule(int argc, char **argv);
+int cmd_map(int argc, char **argv);
+int cmd_simulate(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
 
 
 

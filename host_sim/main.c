@@ -23,7 +23,11 @@ static void usage(FILE *f)
             "  endurance   --vehicle FILE [--mass-kg M] [--speed-mps V] [--headwind-mps W] [--max-speed-mps V]\n"
             "              [--json] [--plot F.svg]\n"
             "  schedule    --vehicle FILE [--mass-kg M] [--speed-mps V] [--density-altitude-m H] [--rpm-step S]\n"
-            "              [--json] [--table FILE.csv|FILE.c]\n");
+            "              [--json] [--table FILE.csv|FILE.c]\n"
+            "  map         --vehicle FILE --out FILE.c [--name NAME]   (compiled-in performance map)\n"
+            "  simulate    --vehicle FILE --mission FILE --out LOG.csv [--seed N]\n"
+            "  replay      --vehicle FILE --log LOG.csv --out EST.csv [--plot F.svg] [--model-drag-scale S]\n"
+            "              [--model-eff-delta D]\n");
 }
 
 int main(int argc, char **argv)
@@ -40,6 +44,9 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "forward") == 0) return cmd_forward(argc, argv);
     if (strcmp(argv[1], "endurance") == 0) return cmd_endurance(argc, argv);
     if (strcmp(argv[1], "schedule") == 0) return cmd_schedule(argc, argv);
+    if (strcmp(argv[1], "map") == 0) return cmd_map(argc, argv);
+    if (strcmp(argv[1], "simulate") == 0) return cmd_simulate(argc, argv);
+    if (strcmp(argv[1], "replay") == 0) return cmd_replay(argc, argv);
     fprintf(stderr, "qoptr: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_USAGE;

@@ -1,0 +1,102 @@
+/* Qoptr onboard estimator: power, energy, endurance and range from the sensors, at a fixed rate. */
+#ifndef QP_ESTIMATOR_H
+#define QP_ESTIMATOR_H
+
+#include "qp_vehicle.h"
+
+/* Performance map: electrical power against airspeed, mass, density and rotor speed. */
+#define QP_MAP_NV 11  /**< airspeeds 0..25 m/s step 2.5 */
+#define QP_MAP_NM 4   /**< masses */
+#define QP_MAP_ND 3   /**< densities */
+#define QP_MAP_NR 3   /**< rotor speeds */
+
+typedef struct {
+    float speed_m_s[QP_MAP_NV], mass_kg[QP_MAP_NM], density_kg_m3[QP_MAP_ND], rpm[QP_MAP_NR];
+    /** [rpm][density][mass][speed], electrical power in W; NaN-free (validated) */
+    float power_w[QP_MAP_NR][QP_MAP_ND][QP_MAP_NM][QP_MAP_NV];
+} qp_perf_map;
+
+/** One sensor sample: value, time it was taken and the source's own validity flag. */
+typedef struct {
+    qp_real value;
+    uint32_t t_ms;
+    bool valid;
+} qp_sample;
+
+typedef struct {
+    qp_sample static_pressure_pa, oat_k, rotor_rpm, airspeed_m_s, groundspeed_m_s, climb_m_s;
+    qp_sample battery_v, battery_a, consumed_ah;
+} qp_est_inputs;
+
+typedef struct {
+    const qp_vehicle_def *vehicle;
+    const qp_perf_map *map;
+    const qp_rotor *main_rotor;     /**< optional: hover branch solved by BEMT (else the map) */
+    const qp_rotor *tail_rotor;     /**< required with main_rotor */
+    qp_real hover_speed_m_s;        /**< below this airspeed the hover branch is used */
+    qp_real mass_kg;
+    uint32_t timeout_ms;            /**< a sample older than this is stale */
+    uint32_t frozen_ms;             /**< an unchanged rotor speed this long while current varies is frozen */
+    qp_real correction_tau_s;       /**< time constant of the model-bias correction */
+    qp_real correction_min, correction_max;
+    qp_real outlier_ratio;          /**< |measured/predicted/correction - 1| above this is an outlier */
+    qp_real soc_voltage_tau_s;      /**< time constant pulling coulomb counting toward the voltage */
+    qp_real headwind_m_s;           /**< for the best-range speed */
+    qp_real input_tau_s;            /**< low-pass time constant of airspeed and climb rate (noise) */
+} qp_est_config;
+
+/* Flags (bit set) in qp_est_out.flags. */
+#define QP_EST_NO_AIRDATA 0x0001    /**< density from the configured default */
+#define QP_EST_NO_RPM 0x0002        /**< rotor speed missing, stale or frozen: nominal used */
+#define QP_EST_NO_AIRSPEED 0x0004   /**< ground speed or 0 used */
+#define QP_EST_NO_POWER 0x0008      /**< measured power unavailable: correction frozen */
+#define QP_EST_OUTLIER 0x0010       /**< this step's measured power rejected as an outlier */
+#define QP_EST_NO_VOLTAGE 0x0020    /**< energy from coulomb counting only */
+#define QP_EST_FROZEN_RPM 0x0040
+#define QP_EST_REJECTED 0x0080      /**< some input rejected this step (NaN, implausible, stale) */
+#define QP_EST_DEGRADED 0x0100      /**< any of the above */
+
+typedef struct {
+    qp_real density_kg_m3, density_altitude_m, speed_used_m_s, rpm_used;
+    qp_real power_pred_raw_w, power_pred_corr_w, power_meas_w, correction;
+    qp_real soc, soc_sigma, energy_j;
+    qp_real endurance_now_s, endurance_raw_s, endurance_best_s, best_endurance_speed_m_s;
+    qp_real best_range_speed_m_s, range_m;
+    uint32_t flags;
+    uint32_t rejected_samples, outliers;
+} qp_est_out;
+
+/** Persistent state (caller-owned; a reset mid-flight re-initialises from the voltage). */
+typedef struct {
+    bool initialised;
+    uint32_t last_ms;
+    qp_real correction, soc, soc_var;
+    qp_real last_rpm, last_current;
+    qp_real speed_f, climb_f;      /**< filtered airspeed and climb rate */
+    uint32_t rpm_same_since_ms;
+    qp_real slice_w[QP_MAP_NV];    /**< map slice for the current mass and density */
+    qp_hover_ws main_ws, tail_ws;  /**< warm starts of the hover branch */
+    uint32_t rejected, outliers;
+} qp_est_state;
+
+/** @return QP_OK; QP_ERR_NULL; QP_ERR_CONFIG with the field named. */
+QP_MUST_CHECK qp_status qp_est_init(const qp_est_config *cfg, qp_est_state *st, qp_diag *diag);
+
+/**
+ * One estimator step at time now_ms. Bounded work: 11 map-slice interpolations, three 64-step
+ * energy integrations, and in the hover branch two trimmed hover solves (main and tail rotor,
+ * at most QP_HOVER_MAX_TRIM_SOLVES each, typically 1-3 warm).
+ * @return QP_OK or QP_WARN_MODEL_RANGE (degraded: see out->flags); QP_ERR_NULL. Outputs are always
+ *         finite (checked).
+ */
+QP_MUST_CHECK qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_inputs *in,
+                                    uint32_t now_ms, qp_est_out *out);
+
+/** Map lookup (clamped, multilinear). @return QP_OK, QP_WARN_MODEL_RANGE when clamped, QP_ERR_*. */
+QP_MUST_CHECK qp_status qp_perf_map_power(const qp_perf_map *map, qp_real speed_m_s, qp_real mass_kg,
+                                          qp_real density_kg_m3, qp_real rpm, qp_real *power_w);
+
+/** Check a map: ascending axes, finite positive powers. @return QP_OK, QP_ERR_NULL, QP_ERR_TABLE. */
+QP_MUST_CHECK qp_status qp_perf_map_validate(const qp_perf_map *map);
+
+#endif
