@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 #include "qp_forward.h"
+#include "estimator_host.h"
 #include "qp_tables.h"
 #include "rotor_file.h"
 
@@ -90,6 +91,94 @@ __attribute__((noinline)) void bench_target_forward_trim(qp_forward_op *op, qp_f
     if (qp_forward_trim(&ch_rot, &ch_hub, op, QP_TRIM_THRUST, 354.0f, 0.03f, ws, &r, &d) >= 0) sink += r.power_w;
 }
 
+static vehicle_file veh;
+static qp_rotor est_mr, est_tr;
+static qp_est_config est_cfg;
+
+static int setup_estimator(void)
+{
+    char err[300];
+    if (vehicle_file_load("host_sim/vehicles/responder_700.ini", &veh, err, sizeof err)) return -1;
+    qp_diag d;
+    if (qp_rotor_init(&veh.main.def, &est_mr, &d) != QP_OK || qp_rotor_init(&veh.tail, &est_tr, &d) != QP_OK) return -1;
+    est_default_config(&est_cfg, &veh.v, &qp_map_responder_700, &est_mr, &est_tr);
+    return 0;
+}
+
+static void fill_inputs(qp_est_inputs *in, uint32_t t, qp_real speed)
+{
+    qp_sample s = {0, t, true};
+    s.value = 98000.0f; in->static_pressure_pa = s;
+    s.value = 290.0f; in->oat_k = s;
+    s.value = 1500.0f + (qp_real)(t % 7); in->rotor_rpm = s;
+    s.value = speed; in->airspeed_m_s = s;
+    in->groundspeed_m_s = s;
+    s.value = 0.0f; in->climb_m_s = s;
+    s.value = 48.0f; in->battery_v = s;
+    s.value = 16.0f + 0.1f * (qp_real)(t % 5); in->battery_a = s;
+    s.value = 1.0f; in->consumed_ah = s;
+}
+
+__attribute__((noinline)) void bench_warm_est(qp_est_state *st, uint32_t t, qp_real speed)
+{
+    qp_est_inputs in;
+    fill_inputs(&in, t, speed);
+    qp_est_out o;
+    if (qp_est_step(&est_cfg, st, &in, t, &o) >= 0) sink += o.endurance_now_s;
+}
+
+__attribute__((noinline)) void bench_target_est_step(qp_est_state *st, uint32_t t, qp_real speed)
+{
+    qp_est_inputs in;
+    fill_inputs(&in, t, speed);
+    qp_est_out o;
+    if (qp_est_step(&est_cfg, st, &in, t, &o) >= 0) sink += o.endurance_now_s;
+}
+
+__attribute__((noinline)) void bench_target_map_slice(void)
+{
+    /* one slice refresh: QP_MAP_NV power values for the current mass, density and rotor speed */
+    for (int k = 0; k < QP_MAP_NV; k++) {
+        qp_real p;
+        if (qp_perf_map_power(&qp_map_responder_700, qp_map_responder_700.speed_m_s[k], 8.3f, 1.15f, 1480.0f, &p) >= 0)
+            sink += p;
+    }
+}
+
+static int est_once(const char *mode)
+{
+    if (setup_estimator()) return 1;
+    qp_est_state st;
+    qp_diag d;
+    if (qp_est_init(&est_cfg, &st, &d) != QP_OK) return 1;
+    qp_real v = strstr(mode, "hover") ? 0.0f : 12.0f;
+    for (uint32_t t = 0; t < 1000; t += 100) bench_warm_est(&st, t, v);
+    bench_target_est_step(&st, 1000, v);
+    return 0;
+}
+
+static void bench_estimator(void)
+{
+    if (setup_estimator()) return;
+    qp_est_state st;
+    qp_diag d;
+    if (qp_est_init(&est_cfg, &st, &d) != QP_OK) return;
+    for (int b = 0; b < 2; b++) {
+        qp_real v = b ? 12.0f : 0.0f;
+        int m = 20000;
+        double t0 = now_s();
+        for (int k = 0; k < m; k++) bench_target_est_step(&st, (uint32_t)(k * 100), v);
+        double t1 = now_s();
+        printf("  estimator step (%s):%*s%8.2f us per call\n", b ? "cruise, map" : "hover, BEMT", b ? 3 : 3, "", (t1 - t0) / m * 1e6);
+    }
+    int m = 200000;
+    double t0 = now_s();
+    for (int k = 0; k < m; k++) bench_target_map_slice();
+    double t1 = now_s();
+    printf("  map-slice refresh (11 speeds): %6.3f us per call\n", (t1 - t0) / m * 1e6);
+    printf("  estimator state %zu B, config %zu B, map %zu B\n", sizeof(qp_est_state), sizeof(qp_est_config), sizeof(qp_perf_map));
+}
+
 static void bench_forward(int n_psi, int n_r)
 {
     qp_forward_op op;
@@ -141,6 +230,8 @@ int main(int argc, char **argv)
         if (!strcmp(argv[2], "lookup1000")) bench_target_lookup1000();
         else if (!strcmp(argv[2], "solve-cold")) bench_target_solve(&ws);
         else if (!strcmp(argv[2], "trim-cold")) bench_target_trim(&ws, 82.42f);
+        else if (!strncmp(argv[2], "est-", 4)) return est_once(argv[2]);
+        else if (!strcmp(argv[2], "map-slice")) bench_target_map_slice();
         else if (!strncmp(argv[2], "forward", 7)) {
             int big = strstr(argv[2], "36") != NULL;
             qp_forward_op op;
@@ -198,6 +289,7 @@ int main(int argc, char **argv)
     }
     t1 = now_s();
     printf("  hover trim, warm start:    %8.2f us per call\n", (t1 - t0) / m * 1e6);
+    bench_estimator();
     bench_forward(36, 40);
     bench_forward(24, 20);
     printf("  workspace sizes: qp_rotor %zu B, qp_hover_ws %zu B, qp_hover_result %zu B, stations %zu B\n",
