@@ -55,6 +55,14 @@ int cmd_optimize(int argc, char **argv)
         json_num(stdout, "wall_s", r.wall_s, true);
         json_str(stdout, "active_constraints", r.active, true);
         if (r.design.def.n_segments > 1) json_num(stdout, "transition_r", r.design.def.segment_end_r[0], true);
+        if (s.n_forward > 0) {
+            json_num(stdout, "objective_w", r.objective_w, true);
+            for (int i = 0; i < s.n_forward; i++) {
+                char key[48];
+                snprintf(key, sizeof key, "forward_power_w_at_%.0f_mps", s.forward_speed_mps[i]);
+                json_num(stdout, key, r.forward_power_w[i], true);
+            }
+        }
         char af[80];
         snprintf(af, sizeof af, "%s%s%s", r.design.def.airfoil[0]->name, r.design.def.n_segments > 1 ? "," : "",
                  r.design.def.n_segments > 1 ? r.design.def.airfoil[1]->name : "");

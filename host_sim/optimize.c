@@ -48,6 +48,7 @@ void opt_spec_defaults(opt_spec *s)
     s->max_evals = 6000;
     s->transition_min_r = 0.3;
     s->transition_max_r = 0.95;
+    s->hover_weight = 1.0;
 }
 
 static int set_bool(const char *v, bool *b)
@@ -112,7 +113,9 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
                     {"rpm_start", &s->rpm0},
                     {"sigma_e_start", &s->sigma0},
                     {"transition_min_r", &s->transition_min_r},
-                    {"transition_max_r", &s->transition_max_r}};
+                    {"transition_max_r", &s->transition_max_r},
+                    {"hover_weight", &s->hover_weight},
+                    {"flat_plate_m2", &s->flat_plate_m2}};
         bool done = false;
         for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++)
             if (!strcmp(k, nums[i].key)) {
@@ -168,6 +171,21 @@ int opt_spec_load(const char *path, opt_spec *s, char *err, size_t errlen)
                 }
                 s->airfoils[s->n_airfoils++] = tb;
             }
+        } else if (!strcmp(k, "forward_speeds_mps") || !strcmp(k, "forward_weights")) {
+            int nn = 0;
+            double *dst = k[8] == 's' ? s->forward_speed_mps : s->forward_weight;
+            for (char *t = strtok(v, ","); t; t = strtok(NULL, ",")) {
+                while (*t == ' ') t++;
+                char *e = t + strlen(t);
+                while (e > t && e[-1] == ' ') *--e = '\0';
+                if (nn >= 4 || !cli_parse_number(t, &dst[nn])) {
+                    bad = 1;
+                    break;
+                }
+                nn++;
+            }
+            if (k[8] == 's') s->n_forward = nn;
+            else if (nn != s->n_forward) bad = 1;
         } else if (!strcmp(k, "two_segments")) {
             if (set_bool(v, &s->two_segments)) bad = 1;
         } else {
@@ -215,6 +233,11 @@ int opt_spec_check(const opt_spec *s, const rotor_file *b, char *err, size_t n)
     if (s->two_segments && s->n_airfoils < 1) BAD("two_segments needs an airfoils list");
     if (s->two_segments && !(s->transition_min_r < s->transition_max_r)) BAD("transition_min_r >= transition_max_r");
     if (b->def.n_segments != 1 && !s->n_airfoils) BAD("the base rotor must have one airfoil segment");
+    if (s->n_forward > 0 && !b->has_hub) BAD("forward_speeds_mps: the base rotor needs a [hub] section");
+    for (int i = 0; i < s->n_forward; i++)
+        if (!(s->forward_speed_mps[i] > 0 && s->forward_speed_mps[i] < 60) || !(s->forward_weight[i] >= 0))
+            BAD("forward_speeds_mps / forward_weights: speeds in (0, 60) m/s, weights >= 0");
+    if (!(s->hover_weight >= 0) || !(s->flat_plate_m2 >= 0)) BAD("hover_weight / flat_plate_m2 must be >= 0");
     return 0;
 #undef BAD
 }
@@ -227,8 +250,10 @@ typedef struct {
     const qp_airfoil_table *af_in, *af_out;
     double lo[OPT_MAX_VARS], hi[OPT_MAX_VARS], step0[OPT_MAX_VARS];
     qp_hover_ws ws;
+    qp_forward_ws fws[4];
     int evals;
     unsigned seed;
+    double last_fwd[4];
 } prob;
 
 static void shapes(const prob *p, const double *x, rotor_file *rf)
@@ -362,7 +387,33 @@ static double objective(prob *p, const double *x, qp_hover_result *res)
     qp_status st = qp_hover_trim(&rot, &rf.op, (qp_real)p->s->thrust_n, &p->ws, &r, NULL, &d);
     if (QP_IS_ERROR(st) || (st & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED))) return INFINITY;
     if (res) *res = r;
-    return r.power_w;
+    double obj = p->s->hover_weight * r.power_w;
+    if (p->s->n_forward > 0) {
+        qp_hub hub;
+        if (qp_hub_init(&rf.hub, &rot, &hub, &d) != QP_OK) return INFINITY;
+        for (int i = 0; i < p->s->n_forward; i++) {
+            qp_forward_op op;
+            memset(&op, 0, sizeof op);
+            op.rotor_speed_rpm = rf.op.rotor_speed_rpm;
+            op.air = rf.op.air;
+            op.tip_loss = rf.op.tip_loss;
+            op.inflow = rf.inflow;
+            op.n_azimuth = 24;
+            op.speed_m_s = (qp_real)p->s->forward_speed_mps[i];
+            op.collective_rad = r.collective_rad;
+            double w = p->s->thrust_n, drag = 0.5 * rf.op.air.density_kg_m3 * op.speed_m_s * op.speed_m_s * p->s->flat_plate_m2;
+            qp_forward_result fr;
+            qp_status fs = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, (qp_real)sqrt(w * w + drag * drag),
+                                           (qp_real)atan2(drag, w), &p->fws[i], &fr, &d);
+            if (QP_IS_ERROR(fs) || (fs & QP_WARN_NOT_CONVERGED)) {
+                if (qp_forward_ws_reset(&p->fws[i]) != QP_OK) return INFINITY;
+                return INFINITY;
+            }
+            p->last_fwd[i] = fr.power_w;
+            obj += p->s->forward_weight[i] * fr.power_w;
+        }
+    }
+    return obj;
 }
 
 static double now_s(void)
@@ -469,6 +520,8 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
     p.s = s;
     p.base = base;
     p.seed = 12345u;
+    for (int i = 0; i < 4; i++)
+        if (qp_forward_ws_reset(&p.fws[i]) != QP_OK) return -1;
     p.i_rpm = p.i_sig = p.i_pitch = p.i_chord = p.i_tr = p.i_cabs = -1;
     int nv = 0;
     if (s->var_rpm) {
@@ -592,6 +645,8 @@ int opt_run(const opt_spec *s, const rotor_file *base, opt_result *out, char *er
     qp_hover_ws ws;
     if (qp_hover_ws_reset(&ws) != QP_OK) return -1;
     out->status = qp_hover_trim(&rot, &out->design.op, (qp_real)s->thrust_n, &ws, &out->hover, NULL, &dg);
+    out->objective_w = objective(&p, xbest, NULL);
+    for (int i = 0; i < s->n_forward; i++) out->forward_power_w[i] = p.last_fwd[i];
     out->iterations = iters;
     out->evaluations = p.evals;
     out->wall_s = now_s() - t0;

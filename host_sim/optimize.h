@@ -29,6 +29,10 @@ typedef struct {
     bool two_segments;
     double transition_min_r, transition_max_r;
     bool progress;                  /* progress lines on stderr */
+    /* multi-point objective: hover_weight * P_hover + sum w_i * P(V_i) in forward flight, with a
+     * propulsive trim (weight = thrust_n, drag of flat_plate_m2); needs the rotor's [hub] */
+    int n_forward;
+    double forward_speed_mps[4], forward_weight[4], hover_weight, flat_plate_m2;
 } opt_spec;
 
 typedef struct {
@@ -40,6 +44,8 @@ typedef struct {
     char active[256];               /* comma-separated active constraints and bounds */
     double x[OPT_MAX_VARS];
     int n_x;
+    double forward_power_w[4];      /* multi-point: power at each forward speed */
+    double objective_w;             /* weighted power */
 } opt_result;
 
 /* Defaults of the reference design's hover problem. */

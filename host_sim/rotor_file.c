@@ -434,5 +434,18 @@ int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment)
     fprintf(f, "\n[hover]\ntip_loss = %s\nroot_loss = %s\ncompressibility = %s\n", rf->op.tip_loss ? "true" : "false",
             rf->op.root_loss ? "true" : "false", cn[rf->op.aero.compressibility]);
     if (rf->op.climb_speed_m_s != 0) fprintf(f, "climb_speed_m_s = " RT "\n", (double)rf->op.climb_speed_m_s);
+    if (rf->has_hub) {
+        const qp_hub_def *h = &rf->hub;
+        const char *kinds[3] = {"articulated", "teeter_soft", "teeter_stiff"};
+        double R = d->radius_m;
+        fprintf(f, "\n[hub]\ntype = %s\nflap_hinge_offset_m = %.9g\nlag_hinge_offset_m = %.9g\nblade_mass_kg = %.9g\n",
+                kinds[h->kind], (double)h->flap_hinge_r * R, (double)h->lag_hinge_r * R, rf->blade_mass_kg);
+        fprintf(f, "mass_distribution = %s\n", rf->mass_linear ? "linear" : "uniform");
+        if (rf->mass_linear) fprintf(f, "flap_inertia_kg_m2 = %.9g\n", rf->flap_inertia_kg_m2);
+        fprintf(f, "flap_spring_nm_rad = %.9g\nlag_damper_nms_rad = %.9g\nprecone_deg = %.9g\nundersling_m = %.9g\n",
+                (double)h->flap_spring_nm_rad, (double)h->lag_damper_nms_rad, (double)h->precone_rad * 57.29577951308232,
+                (double)h->undersling_r * R);
+        fprintf(f, "\n[forward]\ninflow = %s\nazimuth_steps = %d\n", forward_inflow_name(rf->inflow), rf->n_azimuth);
+    }
     return ferror(f) ? -1 : 0;
 }

@@ -212,6 +212,58 @@ static void test_airfoil_selection(void)
     CHECK(constraints_hold(&s, &r.design.def));
 }
 
+/* Weighted hover + 12 m/s power of a rotor file, with the multi-point spec's settings. */
+static double weighted_power(const rotor_file *rf, const opt_spec *s, double *p_fwd)
+{
+    qp_rotor rot;
+    qp_hub hub;
+    qp_diag d = {0};
+    if (qp_rotor_init(&rf->def, &rot, &d) != QP_OK || qp_hub_init(&rf->hub, &rot, &hub, &d) != QP_OK) return NAN;
+    qp_hover_ws ws;
+    qp_hover_result h;
+    if (qp_hover_ws_reset(&ws) != QP_OK || QP_IS_ERROR(qp_hover_trim(&rot, &rf->op, 82.42f, &ws, &h, NULL, &d))) return NAN;
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = rf->op.rotor_speed_rpm;
+    op.air = rf->op.air;
+    op.tip_loss = true;
+    op.inflow = rf->inflow;
+    op.n_azimuth = 24;
+    op.speed_m_s = 12.0f;
+    op.collective_rad = h.collective_rad;
+    double w = 82.42, drag = 0.5 * rf->op.air.density_kg_m3 * 144.0 * s->flat_plate_m2;
+    qp_forward_ws fw;
+    qp_forward_result f;
+    if (qp_forward_ws_reset(&fw) != QP_OK) return NAN;
+    qp_status st = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, (qp_real)sqrt(w * w + drag * drag), (qp_real)atan2(drag, w),
+                                   &fw, &f, &d);
+    if (QP_IS_ERROR(st) || (st & QP_WARN_NOT_CONVERGED)) return NAN;
+    *p_fwd = f.power_w;
+    return s->hover_weight * h.power_w + s->forward_weight[0] * f.power_w;
+}
+
+/* Multi-point (hover + 12 m/s cruise): the result beats the hover-only optimum on the weighted
+ * objective and uses less cruise power. */
+static void test_multipoint(void)
+{
+    rotor_file b = load("host_sim/rotors/rc310_700_start.ini");
+    opt_spec s;
+    char err[200];
+    CHECK(opt_spec_load("host_sim/designs/multipoint_700.ini", &s, err, sizeof err) == 0);
+    CHECK(s.n_forward == 1 && b.has_hub);
+    static opt_result r;
+    CHECK(opt_run(&s, &b, &r, err, sizeof err) == 0);
+    rotor_file ho = load("host_sim/rotors/rc310_700_optimized.ini");
+    double f_mp = 0, f_ho = 0;
+    double w_mp = weighted_power(&r.design, &s, &f_mp), w_ho = weighted_power(&ho, &s, &f_ho);
+    printf("  multi-point: weighted %.2f W (cruise %.1f W, FM %.4f); hover-only design: %.2f W (cruise %.1f W)\n", w_mp,
+           f_mp, (double)r.hover.fm, w_ho, f_ho);
+    CHECK(isfinite(w_mp) && isfinite(w_ho));
+    CHECK(w_mp < w_ho);
+    CHECK(f_mp < f_ho);
+    CHECK(constraints_hold(&s, &r.design.def));
+}
+
 static void test_bounds_and_determinism(void)
 {
     rotor_file b = load("host_sim/rotors/baseline_700.ini");
@@ -280,6 +332,7 @@ int main(void)
     QT_RUN(test_reference_rc310);
     QT_RUN(test_reference_rc410);
     QT_RUN(test_airfoil_selection);
+    QT_RUN(test_multipoint);
     QT_RUN(test_bounds_and_determinism);
     QT_RUN(test_infeasible_specs);
     return qt_done();
