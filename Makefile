@@ -14,7 +14,7 @@ CFLAGS  += -DQP_REAL_DOUBLE
 endif
 LDLIBS  := -lm
 
-CORE_SRC  := $(wildcard core/src/*.c)
+CORE_SRC  := $(wildcard core/src/*.c) $(wildcard hal/*.c)
 TABLE_SRC := $(wildcard tables/generated/*.c) $(wildcard tables/maps/*.c)
 HOST_SRC  := $(filter-out host_sim/main.c,$(wildcard host_sim/*.c))
 LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(TABLE_SRC))
@@ -35,6 +35,7 @@ $(BUILD)/obj/%.o: %.c
 EXTRA_host_sim := -Wno-double-promotion
 EXTRA_tables   := -Wno-double-promotion
 EXTRA_tests    := -Wno-double-promotion
+EXTRA_hal      :=
 
 $(BUILD)/libqoptr.a: $(LIB_OBJ)
 	@rm -f $@
