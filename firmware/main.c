@@ -1,0 +1,88 @@
+/* Firmware entry (STM32F405): the estimator on MAVLink, 10 Hz. With QP_FW_TEST the image steps
+ * on sensor time, and when the input stream has ended it reports its budgets by semihosting
+ * and exits (make firmware-test). */
+#ifndef QP_BOARD_STM32F405
+#error "select a board: -DQP_BOARD_STM32F405"
+#endif
+#include "board.h"
+#include "qp_app.h"
+#include "vehicle_responder_700.h"
+
+#include <string.h>
+
+static qp_rotor_def main_def, tail_def;
+static qp_rotor main_rotor, tail_rotor;
+static qp_vehicle_def vehicle;
+static qp_est_config cfg;
+static qp_app app;
+
+#ifdef QP_FW_TEST
+static void put_u(char *b, uint32_t v)
+{
+    char t[12];
+    int n = 0;
+    do {
+        t[n++] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v && n < 11);
+    while (n) *b++ = t[--n];
+    *b = 0;
+}
+
+static void report(const char *key, uint32_t v)
+{
+    char line[64], num[12];
+    put_u(num, v);
+    size_t k = strlen(key);
+    memcpy(line, key, k);
+    line[k] = ' ';
+    strcpy(line + k + 1, num);
+    strcat(line, "\n");
+    qp_board_semihost_write(line);
+}
+#endif
+
+int main(void)
+{
+    qp_board_init();
+    qp_diag d;
+    if (qp_responder_700_defs(&main_def, &tail_def, &vehicle) != QP_OK || qp_rotor_init(&main_def, &main_rotor, &d) != QP_OK ||
+        qp_rotor_init(&tail_def, &tail_rotor, &d) != QP_OK) {
+        qp_board_semihost_write("qoptr: configuration invalid\n");
+        qp_board_semihost_exit(3);
+    }
+    qp_responder_700_est_config(&cfg, &vehicle, &main_rotor, &tail_rotor);
+    /* step budget: 10 ms of the 100 ms period */
+    if (qp_app_init(&app, qp_board_hal(), &cfg, QP_BOARD_CPU_HZ / 100u) != QP_OK) qp_board_semihost_exit(4);
+#ifdef QP_FW_TEST
+    app.sensor_clock = true;
+    const qp_hal_ops *h = qp_board_hal();
+    uint32_t last_bytes = 0, idle_since = h->now_ms(h->ctx);
+    for (;;) {
+        qp_app_poll(&app);
+        uint32_t now = h->now_ms(h->ctx);
+        if (app.bytes_in != last_bytes) {
+            last_bytes = app.bytes_in;
+            idle_since = now;
+        } else if (app.bytes_in > 0 && now - idle_since > 3000u) {
+            break; /* the stream has ended */
+        } else if (app.bytes_in == 0 && now - idle_since > 20000u) {
+            break; /* nothing came at all */
+        }
+    }
+    report("steps", app.steps);
+    report("overruns", app.overruns);
+    report("worst_step_cycles", app.worst_step_cycles);
+    report("frames_ok", app.parser.stats.ok);
+    report("frames_bad_crc", app.parser.stats.bad_crc);
+    report("frames_unknown", app.parser.stats.unknown_id);
+    report("frames_bad_length", app.parser.stats.bad_length);
+    report("bytes_dropped", app.parser.stats.bytes_dropped);
+    report("stack_size", qp_board_stack_size());
+    report("stack_unused", qp_board_stack_unused());
+    qp_board_semihost_exit(app.steps > 0 ? 0 : 1);
+#else
+    for (;;) qp_app_poll(&app);
+#endif
+    return 0;
+}

@@ -1,0 +1,36 @@
+/* The onboard application: MAVLink in, estimator at a fixed rate, MAVLink out. Portable: it sees
+ * the board only through qp_hal_ops. */
+#ifndef QP_APP_H
+#define QP_APP_H
+
+#include "qp_estimator.h"
+#include "qp_hal.h"
+#include "qp_mavlink.h"
+
+#define QP_APP_STEP_MS 100u       /**< estimator rate: 10 Hz */
+#define QP_APP_TELEMETRY_MS 1000u /**< NAMED_VALUE_FLOAT outputs and HEARTBEAT: 1 Hz */
+
+typedef struct {
+    const qp_hal_ops *hal;
+    const qp_est_config *cfg;
+    qp_est_state est;
+    qp_est_out out;
+    qp_mav_parser parser;
+    qp_mav_inputs mav;
+    qp_est_inputs in;
+    uint32_t next_step_ms, next_tel_ms;
+    uint8_t seq;
+    uint32_t steps, overruns, step_budget_cycles, worst_step_cycles, last_step_cycles;
+    /* sensor clock: step on each SCALED_PRESSURE, time from its time_boot_ms (log replay and
+     * hardware-in-the-loop tests, where bytes arrive faster than real time) */
+    bool sensor_clock;
+    uint32_t sensor_ms;
+    uint32_t bytes_in;
+} qp_app;
+
+/** @return QP_OK or the estimator's init error. */
+int qp_app_init(qp_app *app, const qp_hal_ops *hal, const qp_est_config *cfg, uint32_t step_budget_cycles);
+/** Call as often as possible: drains telemetry in, runs a due estimator step, sends telemetry. */
+void qp_app_poll(qp_app *app);
+
+#endif

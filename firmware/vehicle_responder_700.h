@@ -1,0 +1,11 @@
+/* The compiled-in vehicle of the firmware. */
+#ifndef QP_VEHICLE_RESPONDER_700_H
+#define QP_VEHICLE_RESPONDER_700_H
+
+#include "qp_estimator.h"
+
+extern const qp_perf_map qp_map_responder_700;
+QP_MUST_CHECK qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehicle_def *v);
+void qp_responder_700_est_config(qp_est_config *c, const qp_vehicle_def *v, const qp_rotor *mr, const qp_rotor *tr);
+
+#endif

@@ -1,0 +1,18 @@
+/* STM32F405 port of qp_hal_ops (bare-metal registers). */
+#ifndef QP_BOARD_STM32F405_H
+#define QP_BOARD_STM32F405_H
+
+#include "qp_hal.h"
+
+#define QP_BOARD_CPU_HZ 168000000u
+
+void qp_board_init(void);
+const qp_hal_ops *qp_board_hal(void);
+/* Semihosting (debugger or QEMU): text out and exit with a status. */
+void qp_board_semihost_write(const char *s);
+void qp_board_semihost_exit(int status);
+/* Unused stack measured by the painted pattern (bytes). */
+uint32_t qp_board_stack_unused(void);
+uint32_t qp_board_stack_size(void);
+
+#endif
