@@ -8,13 +8,13 @@ WARN    := -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Werror
 # snprintf truncation is intended (bounded buffers) in host tools; the core has no snprintf.
 WARN    += -Wno-format-truncation
 CFLAGS  := -std=c11 $(OPT) -g $(WARN) -Icore/include -Itables/generated -Ihost_sim -Itables/gen \
-           -Ihal -MMD -MP
+           -Ihal -Ihal/host -Ifirmware -MMD -MP
 ifeq ($(REAL),double)
 CFLAGS  += -DQP_REAL_DOUBLE
 endif
 LDLIBS  := -lm
 
-CORE_SRC  := $(wildcard core/src/*.c) $(wildcard hal/*.c) firmware/qp_app.c firmware/vehicle_responder_700.c
+CORE_SRC  := $(wildcard core/src/*.c) $(wildcard hal/*.c) hal/host/host_hal.c firmware/qp_app.c firmware/vehicle_responder_700.c
 TABLE_SRC := $(wildcard tables/generated/*.c) $(wildcard tables/maps/*.c)
 HOST_SRC  := $(filter-out host_sim/main.c,$(wildcard host_sim/*.c))
 LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(TABLE_SRC))

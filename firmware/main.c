@@ -45,6 +45,9 @@ static void report(const char *key, uint32_t v)
 int main(void)
 {
     qp_board_init();
+#ifdef QP_FW_TEST
+    qp_board_semihost_write("qoptr firmware test image: started\n");
+#endif
     qp_diag d;
     if (qp_responder_700_defs(&main_def, &tail_def, &vehicle) != QP_OK || qp_rotor_init(&main_def, &main_rotor, &d) != QP_OK ||
         qp_rotor_init(&tail_def, &tail_rotor, &d) != QP_OK) {
@@ -52,19 +55,46 @@ int main(void)
         qp_board_semihost_exit(3);
     }
     qp_responder_700_est_config(&cfg, &vehicle, &main_rotor, &tail_rotor);
-    /* step budget: 10 ms of the 100 ms period */
+    /* step budget: 10 ms of the 100 ms period (counted as overruns) */
     if (qp_app_init(&app, qp_board_hal(), &cfg, QP_BOARD_CPU_HZ / 100u) != QP_OK) qp_board_semihost_exit(4);
 #ifdef QP_FW_TEST
     app.sensor_clock = true;
     const qp_hal_ops *h = qp_board_hal();
+    {
+        /* one trimmed hover solve of the main rotor, cold and then warm (82.42 N, 1500 rpm) */
+        qp_hover_op hop;
+        memset(&hop, 0, sizeof hop);
+        hop.rotor_speed_rpm = 1500.0f;
+        hop.tip_loss = hop.root_loss = true;
+        if (qp_atmosphere_isa(250.0f, 15.0f, &hop.air, &d) != QP_OK) qp_board_semihost_exit(5);
+        static qp_hover_ws ws;
+        qp_hover_result r;
+        if (qp_hover_ws_reset(&ws) != QP_OK) qp_board_semihost_exit(5);
+        uint32_t c0 = h->cycles(h->ctx);
+        qp_status s1 = qp_hover_trim(&main_rotor, &hop, 82.42f, &ws, &r, NULL, &d);
+        uint32_t c1 = h->cycles(h->ctx);
+        qp_status s2 = qp_hover_trim(&main_rotor, &hop, 83.5f, &ws, &r, NULL, &d);
+        uint32_t c2 = h->cycles(h->ctx);
+        if (QP_IS_ERROR(s1) || QP_IS_ERROR(s2)) qp_board_semihost_exit(6);
+        report("hover_trim_cold_cycles", c1 - c0);
+        report("hover_trim_warm_cycles", c2 - c1);
+        report("hover_fm_x1e6", (uint32_t)(r.fm * 1e6f));
+    }
+    {
+        /* a HEARTBEAT tells the test harness the UART is up before it starts sending */
+        uint8_t f[QP_MAV_MAX_FRAME];
+        size_t n = qp_mav_heartbeat(f, 0, 1, 191);
+        h->telemetry_out(h->ctx, f, n);
+    }
     uint32_t last_bytes = 0, idle_since = h->now_ms(h->ctx);
     for (;;) {
         qp_app_poll(&app);
         uint32_t now = h->now_ms(h->ctx);
         if (app.bytes_in != last_bytes) {
+            if (last_bytes == 0) qp_board_semihost_write("qoptr: receiving\n");
             last_bytes = app.bytes_in;
             idle_since = now;
-        } else if (app.bytes_in > 0 && now - idle_since > 3000u) {
+        } else if (app.bytes_in > 0 && now - idle_since > 300u) {
             break; /* the stream has ended */
         } else if (app.bytes_in == 0 && now - idle_since > 20000u) {
             break; /* nothing came at all */
@@ -73,6 +103,7 @@ int main(void)
     report("steps", app.steps);
     report("overruns", app.overruns);
     report("worst_step_cycles", app.worst_step_cycles);
+    report("mean_step_cycles", app.steps ? (uint32_t)(app.total_step_cycles / app.steps) : 0);
     report("frames_ok", app.parser.stats.ok);
     report("frames_bad_crc", app.parser.stats.bad_crc);
     report("frames_unknown", app.parser.stats.unknown_id);

@@ -55,6 +55,7 @@ static void step(qp_app *a, uint32_t now)
     a->last_step_cycles = c;
     if (c > a->worst_step_cycles) a->worst_step_cycles = c;
     if (a->step_budget_cycles && c > a->step_budget_cycles) a->overruns++;
+    a->total_step_cycles += c;
     a->steps++;
 }
 

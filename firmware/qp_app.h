@@ -21,6 +21,7 @@ typedef struct {
     uint32_t next_step_ms, next_tel_ms;
     uint8_t seq;
     uint32_t steps, overruns, step_budget_cycles, worst_step_cycles, last_step_cycles;
+    uint64_t total_step_cycles;
     /* sensor clock: step on each SCALED_PRESSURE, time from its time_boot_ms (log replay and
      * hardware-in-the-loop tests, where bytes arrive faster than real time) */
     bool sensor_clock;

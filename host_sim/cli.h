@@ -48,6 +48,9 @@ int cmd_schedule(int argc, char **argv);
 int cmd_map(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_replay(int argc, char **argv);
+int cmd_mavlink_stream(int argc, char **argv);
+int cmd_fw_replay(int argc, char **argv);
+int cmd_mavlink_dump(int argc, char **argv);
 
 
 

@@ -27,7 +27,10 @@ static void usage(FILE *f)
             "  map         --vehicle FILE --out FILE.c [--name NAME]   (compiled-in performance map)\n"
             "  simulate    --vehicle FILE --mission FILE --out LOG.csv [--seed N]\n"
             "  replay      --vehicle FILE --log LOG.csv --out EST.csv [--plot F.svg] [--model-drag-scale S]\n"
-            "              [--model-eff-delta D]\n");
+            "              [--model-eff-delta D]\n"
+            "  mavlink-stream --log LOG.csv --out STREAM.bin [--rows N] [--garbage BYTES_PER_ROW]\n"
+            "  fw-replay   --stream STREAM.bin --out TELEMETRY.bin   (the firmware application on the host HAL)\n"
+            "  mavlink-dump TELEMETRY.bin                             (NAMED_VALUE_FLOAT values)\n");
 }
 
 int main(int argc, char **argv)
@@ -47,6 +50,9 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "map") == 0) return cmd_map(argc, argv);
     if (strcmp(argv[1], "simulate") == 0) return cmd_simulate(argc, argv);
     if (strcmp(argv[1], "replay") == 0) return cmd_replay(argc, argv);
+    if (strcmp(argv[1], "mavlink-stream") == 0) return cmd_mavlink_stream(argc, argv);
+    if (strcmp(argv[1], "fw-replay") == 0) return cmd_fw_replay(argc, argv);
+    if (strcmp(argv[1], "mavlink-dump") == 0) return cmd_mavlink_dump(argc, argv);
     fprintf(stderr, "qoptr: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_USAGE;

@@ -1,0 +1,35 @@
+/* Host port of the HAL (used by qoptr fw-replay and the firmware comparison test). */
+#include "host_hal.h"
+
+#include <string.h>
+
+static uint32_t now_ms(void *ctx) { return ((qp_host_hal *)ctx)->now_ms; }
+
+static size_t tel_in(void *ctx, uint8_t *buf, size_t max)
+{
+    qp_host_hal *h = ctx;
+    size_t n = h->in_len - h->in_pos;
+    if (n > max) n = max;
+    if (n > h->chunk) n = h->chunk;
+    memcpy(buf, h->in + h->in_pos, n);
+    h->in_pos += n;
+    return n;
+}
+
+static void tel_out(void *ctx, const uint8_t *buf, size_t n)
+{
+    qp_host_hal *h = ctx;
+    if (h->out_len + n > h->out_cap) n = h->out_cap - h->out_len;
+    memcpy(h->out + h->out_len, buf, n);
+    h->out_len += n;
+}
+
+void qp_host_hal_ops(qp_host_hal *h, qp_hal_ops *ops)
+{
+    memset(ops, 0, sizeof *ops);
+    ops->now_ms = now_ms;
+    ops->telemetry_in = tel_in;
+    ops->telemetry_out = tel_out;
+    ops->ctx = h;
+    if (h->chunk == 0) h->chunk = 64;
+}
