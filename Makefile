@@ -159,6 +159,14 @@ $(FW_DIR)/qoptr-f405-test.elf: $(FW_SRC) $(wildcard core/include/*.h hal/*.h fir
 firmware-test: $(FW_DIR)/qoptr-f405-test.elf $(BUILD)/qoptr
 	sh tests/firmware/run_qemu.sh $(FW_DIR)/qoptr-f405-test.elf $(BUILD)/qoptr
 
+# libFuzzer on the MAVLink parser (clang from Debian): make fuzz [FUZZ_SECONDS=60]
+FUZZ_SECONDS ?= 30
+.PHONY: fuzz
+fuzz:
+	@mkdir -p build/fuzz/corpus
+	clang -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -Ihal tests/hal/fuzz_mavlink.c hal/qp_mavlink.c -o build/fuzz/fuzz_mavlink
+	build/fuzz/fuzz_mavlink -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 build/fuzz/corpus 2>&1 | tail -5
+
 clean:
 	rm -rf build
 

@@ -19,7 +19,8 @@ qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehic
     main->n_segments = 1;
     main->segment_end_r[0] = 1.0f;
     main->airfoil[0] = &qp_table_naca0012;
-    main->n_stations = 40;
+    /* 20 annuli on board (40 on the host): hover power within 0.2 %, half the work per solve */
+    main->n_stations = 20;
     memset(tail, 0, sizeof *tail);
     tail->n_blades = 2;
     tail->radius_m = 0.13f;
@@ -30,7 +31,7 @@ qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehic
     tail->n_segments = 1;
     tail->segment_end_r[0] = 1.0f;
     tail->airfoil[0] = &qp_table_naca0012;
-    tail->n_stations = 20;
+    tail->n_stations = 10;
     memset(v, 0, sizeof *v);
     v->mass_kg = 8.0f;
     v->flat_plate_m2 = 0.04f;
