@@ -143,7 +143,8 @@ FW_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -std=c11 
             -Icore/include -Itables/generated -Ihal -Ihal/stm32f405 -Ifirmware
 FW_SRC   := $(wildcard core/src/*.c) hal/qp_mavlink.c hal/stm32f405/board.c hal/stm32f405/startup.c \
             firmware/qp_app.c firmware/vehicle_responder_700.c firmware/main.c \
-            tables/generated/qp_table_naca0012.c tables/maps/qp_map_responder_700.c
+            tables/generated/qp_table_naca0012.c tables/maps/qp_map_responder_700.c \
+            tables/maps/qp_schedule_responder_700.c
 FW_LD     = -T hal/stm32f405/stm32f405.ld -nostartfiles -Wl,--gc-sections -specs=nano.specs -specs=nosys.specs \
             -Wl,-Map=$(FW_DIR)/$(1).map
 .PHONY: firmware firmware-test

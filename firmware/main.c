@@ -57,6 +57,8 @@ int main(void)
     qp_responder_700_est_config(&cfg, &vehicle, &main_rotor, &tail_rotor);
     /* step budget: 10 ms of the 100 ms period (counted as overruns) */
     if (qp_app_init(&app, qp_board_hal(), &cfg, QP_BOARD_CPU_HZ / 100u) != QP_OK) qp_board_semihost_exit(4);
+    app.schedule = &qp_schedule_responder_700;
+    qp_responder_700_governor(&app.governor, &vehicle);
 #ifdef QP_FW_TEST
     app.sensor_clock = true;
     const qp_hal_ops *h = qp_board_hal();

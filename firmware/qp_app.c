@@ -39,7 +39,7 @@ static void telemetry(qp_app *a, uint32_t now)
     } vals[] = {{"pwr_pred", o->power_pred_raw_w}, {"pwr_corr", o->power_pred_corr_w}, {"pwr_meas", o->power_meas_w},
                 {"endur_s", o->endurance_now_s},   {"endur_bst", o->endurance_best_s}, {"v_best_e", o->best_endurance_speed_m_s},
                 {"range_m", o->range_m},           {"v_best_r", o->best_range_speed_m_s}, {"soc", o->soc},
-                {"corr", o->correction},           {"rpm_rec", o->rpm_used},           {"flags", (qp_real)o->flags},
+                {"corr", o->correction},           {"rpm_rec", a->rpm_command},        {"flags", (qp_real)o->flags},
                 {"overruns", (qp_real)a->overruns}, {"step_cyc", (qp_real)a->worst_step_cycles}};
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++)
         send(a, f, qp_mav_named_float(f, a->seq, sys, comp, now, vals[i].name, (float)vals[i].v));
@@ -57,6 +57,13 @@ static void step(qp_app *a, uint32_t now)
     if (a->step_budget_cycles && c > a->step_budget_cycles) a->overruns++;
     a->total_step_cycles += c;
     a->steps++;
+    if (a->schedule) {
+        qp_real sched = a->governor.safe_rpm;
+        bool valid = !(a->out.flags & QP_EST_NO_AIRDATA) &&
+                     !QP_IS_ERROR(qp_schedule_lookup(a->schedule, a->cfg->mass_kg, a->out.density_altitude_m, &sched));
+        qp_real cmd;
+        if (!QP_IS_ERROR(qp_governor_step(&a->governor, &a->gov_state, sched, valid, now, &cmd))) a->rpm_command = cmd;
+    }
 }
 
 void qp_app_poll(qp_app *a)

@@ -4,6 +4,7 @@
 #define QP_APP_H
 
 #include "qp_estimator.h"
+#include "qp_governor.h"
 #include "qp_hal.h"
 #include "qp_mavlink.h"
 
@@ -25,6 +26,11 @@ typedef struct {
     /* sensor clock: step on each SCALED_PRESSURE, time from its time_boot_ms (log replay and
      * hardware-in-the-loop tests, where bytes arrive faster than real time) */
     bool sensor_clock;
+    /* rotor-speed recommendation: schedule lookup and governor command (schedule may be NULL) */
+    const qp_schedule_table *schedule;
+    qp_governor_config governor;
+    qp_governor_state gov_state;
+    qp_real rpm_command;
     uint32_t sensor_ms;
     uint32_t bytes_in;
 } qp_app;

@@ -9,56 +9,56 @@ qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehic
 {
     memset(main, 0, sizeof *main);
     main->n_blades = 2;
-    main->radius_m = 0.8f;
-    main->root_cutout_m = 0.15f;
+    main->radius_m = QP_C(0.8);
+    main->root_cutout_m = QP_C(0.15);
     qp_real r0 = main->root_cutout_m / main->radius_m;
     main->chord_m.n = 1;
     /* sigma_e 0.05 = 3 int_{r0}^{1} sigma r^2 dr for a rectangular blade */
-    main->chord_m.v[0] = 0.05f / (1.0f - r0 * r0 * r0) * 3.14159265f * main->radius_m / 2.0f;
+    main->chord_m.v[0] = QP_C(0.05) / (QP_C(1.0) - r0 * r0 * r0) * QP_C(3.14159265) * main->radius_m / QP_C(2.0);
     main->twist_deg.n = 1;
     main->n_segments = 1;
-    main->segment_end_r[0] = 1.0f;
+    main->segment_end_r[0] = QP_C(1.0);
     main->airfoil[0] = &qp_table_naca0012;
     /* 20 annuli on board (40 on the host): hover power within 0.2 %, half the work per solve */
     main->n_stations = 20;
     memset(tail, 0, sizeof *tail);
     tail->n_blades = 2;
-    tail->radius_m = 0.13f;
-    tail->root_cutout_m = 0.03f;
+    tail->radius_m = QP_C(0.13);
+    tail->root_cutout_m = QP_C(0.03);
     tail->chord_m.n = 1;
-    tail->chord_m.v[0] = 0.025f;
+    tail->chord_m.v[0] = QP_C(0.025);
     tail->twist_deg.n = 1;
     tail->n_segments = 1;
-    tail->segment_end_r[0] = 1.0f;
+    tail->segment_end_r[0] = QP_C(1.0);
     tail->airfoil[0] = &qp_table_naca0012;
     tail->n_stations = 10;
     memset(v, 0, sizeof *v);
-    v->mass_kg = 8.0f;
-    v->flat_plate_m2 = 0.04f;
-    v->download_factor = 1.05f;
-    v->tail_arm_m = 0.95f;
-    v->tail_gear_ratio = 4.7f;
-    v->eff_gearbox = 0.95f;
-    v->eff_motor = 0.90f;
-    v->eff_esc = 0.97f;
-    v->avionics_w = 15.0f;
+    v->mass_kg = QP_C(8.0);
+    v->flat_plate_m2 = QP_C(0.04);
+    v->download_factor = QP_C(1.05);
+    v->tail_arm_m = QP_C(0.95);
+    v->tail_gear_ratio = QP_C(4.7);
+    v->eff_gearbox = QP_C(0.95);
+    v->eff_motor = QP_C(0.90);
+    v->eff_esc = QP_C(0.97);
+    v->avionics_w = QP_C(15.0);
     v->cells = 12;
-    v->capacity_ah = 10.0f;
-    v->r_internal_ohm = 0.03f;
-    v->reserve_frac = 0.2f;
-    static const float soc[8] = {0.0f, 0.05f, 0.1f, 0.2f, 0.4f, 0.6f, 0.8f, 1.0f};
-    static const float ocv[8] = {3.30f, 3.50f, 3.60f, 3.70f, 3.78f, 3.87f, 4.00f, 4.20f};
+    v->capacity_ah = QP_C(10.0);
+    v->r_internal_ohm = QP_C(0.03);
+    v->reserve_frac = QP_C(0.2);
+    static const qp_real soc[8] = {QP_C(0.0), QP_C(0.05), QP_C(0.1), QP_C(0.2), QP_C(0.4), QP_C(0.6), QP_C(0.8), QP_C(1.0)};
+    static const qp_real ocv[8] = {QP_C(3.30), QP_C(3.50), QP_C(3.60), QP_C(3.70), QP_C(3.78), QP_C(3.87), QP_C(4.00), QP_C(4.20)};
     v->n_ocv = 8;
     for (int i = 0; i < 8; i++) {
         v->ocv_soc[i] = (qp_real)soc[i];
         v->ocv_v[i] = (qp_real)ocv[i];
     }
-    v->rpm_min = 1250.0f;
-    v->rpm_max = 1800.0f;
-    v->rpm_nominal = 1500.0f;
-    v->ct_sigma_max = 0.14f;
-    v->load_factor = 1.3f;
-    v->tip_mach_max = 0.55f;
+    v->rpm_min = QP_C(1250.0);
+    v->rpm_max = QP_C(1800.0);
+    v->rpm_nominal = QP_C(1500.0);
+    v->ct_sigma_max = QP_C(0.14);
+    v->load_factor = QP_C(1.3);
+    v->tip_mach_max = QP_C(0.55);
     qp_diag d;
     return qp_vehicle_validate(v, &d);
 }
@@ -70,14 +70,23 @@ void qp_responder_700_est_config(qp_est_config *c, const qp_vehicle_def *v, cons
     c->map = &qp_map_responder_700;
     c->main_rotor = mr;
     c->tail_rotor = tr;
-    c->hover_speed_m_s = 1.0f;
+    c->hover_speed_m_s = QP_C(1.0);
     c->mass_kg = v->mass_kg;
     c->timeout_ms = 500;
     c->frozen_ms = 2000;
-    c->correction_tau_s = 10.0f;
-    c->correction_min = 0.5f;
-    c->correction_max = 2.0f;
-    c->outlier_ratio = 0.35f;
-    c->soc_voltage_tau_s = 200.0f;
-    c->input_tau_s = 0.5f;
+    c->correction_tau_s = QP_C(10.0);
+    c->correction_min = QP_C(0.5);
+    c->correction_max = QP_C(2.0);
+    c->outlier_ratio = QP_C(0.35);
+    c->soc_voltage_tau_s = QP_C(200.0);
+    c->input_tau_s = QP_C(0.5);
+}
+
+void qp_responder_700_governor(qp_governor_config *g, const qp_vehicle_def *v)
+{
+    g->rate_rpm_s = QP_C(20.0);
+    g->hysteresis_rpm = QP_C(25.0);
+    g->safe_rpm = v->rpm_nominal;
+    g->min_rpm = v->rpm_min;
+    g->max_rpm = v->rpm_max;
 }

@@ -107,6 +107,8 @@ int cmd_fw_replay(int argc, char **argv)
     qp_hal_ops ops;
     qp_host_hal_ops(&h, &ops);
     if (qp_app_init(&app, &ops, &cfg, 0) != QP_OK) return 1;
+    app.schedule = &qp_schedule_responder_700;
+    qp_responder_700_governor(&app.governor, &v);
     app.sensor_clock = true;
     while (h.in_pos < h.in_len) qp_app_poll(&app);
     FILE *o = fopen(out, "wb");

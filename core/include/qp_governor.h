@@ -1,0 +1,44 @@
+/* Qoptr rotor-speed command: a compiled-in schedule (minimum-power rotor speed against mass and
+ * density altitude) and the command to the governor, rate limited with hysteresis. */
+#ifndef QP_GOVERNOR_H
+#define QP_GOVERNOR_H
+
+#include "qp_types.h"
+
+#define QP_SCHED_NM 7
+#define QP_SCHED_NH 7
+
+/** Schedule table written by `qoptr schedule --table FILE.c` (hover, mass x density altitude). */
+typedef struct {
+    float mass_kg[QP_SCHED_NM];
+    float density_alt_m[QP_SCHED_NH];
+    float rpm[QP_SCHED_NM][QP_SCHED_NH];
+} qp_schedule_table;
+
+typedef struct {
+    qp_real rate_rpm_s;      /**< largest change of the command per second */
+    qp_real hysteresis_rpm;  /**< a new schedule value is taken only when it differs more than this */
+    qp_real safe_rpm;        /**< command when the inputs are invalid */
+    qp_real min_rpm, max_rpm;
+} qp_governor_config;
+
+typedef struct {
+    bool initialised;
+    uint32_t last_ms;
+    qp_real target_rpm, command_rpm;
+} qp_governor_state;
+
+/** Bilinear lookup, clamped. @return QP_OK, QP_WARN_MODEL_RANGE (clamped), QP_ERR_NULL, QP_ERR_NONFINITE. */
+QP_MUST_CHECK qp_status qp_schedule_lookup(const qp_schedule_table *t, qp_real mass_kg, qp_real density_alt_m,
+                                           qp_real *rpm);
+
+/**
+ * One governor step: hysteresis on the scheduled value, then a rate-limited move of the command.
+ * Invalid inputs (valid false or a non-finite schedule) send the command toward safe_rpm.
+ * @return QP_OK, QP_WARN_MODEL_RANGE (fallback active), QP_ERR_NULL, QP_ERR_CONFIG.
+ */
+QP_MUST_CHECK qp_status qp_governor_step(const qp_governor_config *cfg, qp_governor_state *st,
+                                         qp_real scheduled_rpm, bool inputs_valid, uint32_t now_ms,
+                                         qp_real *command_rpm);
+
+#endif

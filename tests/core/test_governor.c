@@ -1,0 +1,59 @@
+/* Governor command: rate limit, hysteresis (no chatter), fallback, schedule lookup. */
+#include "qp_test.h"
+#include "qp_governor.h"
+
+static void test_governor(void)
+{
+    qp_governor_config g = {20.0f, 25.0f, 1500.0f, 1250.0f, 1800.0f};
+    qp_governor_state st = {0};
+    qp_real c = 0;
+    /* start at the safe speed, move toward 1250 at 20 rpm/s */
+    CHECK(qp_governor_step(&g, &st, 1250.0f, true, 0, &c) == QP_OK);
+    CHECK_NEAR(c, 1500.0, 1e-3);
+    for (uint32_t t = 100; t <= 5000; t += 100) CHECK(qp_governor_step(&g, &st, 1250.0f, true, t, &c) == QP_OK);
+    CHECK_NEAR(c, 1400.0, 0.05);
+    for (uint32_t t = 5100; t <= 20000; t += 100) CHECK(qp_governor_step(&g, &st, 1250.0f, true, t, &c) == QP_OK);
+    CHECK_NEAR(c, 1250.0, 1e-3);
+    /* a schedule jittering by +-10 rpm does not move the command (hysteresis) */
+    double lo = 1e9, hi = -1e9;
+    for (uint32_t t = 20100; t <= 40000; t += 100) {
+        qp_real s = 1250.0f + ((t / 100) % 2 ? 10.0f : -10.0f);
+        CHECK(qp_governor_step(&g, &st, s, true, t, &c) == QP_OK);
+        lo = fmin(lo, c);
+        hi = fmax(hi, c);
+    }
+    CHECK(hi - lo < 1e-3);
+    /* invalid inputs: back toward the safe speed at the rate limit, flagged */
+    CHECK(qp_governor_step(&g, &st, NAN, true, 41000, &c) == QP_WARN_MODEL_RANGE);
+    CHECK(c > 1250.0 && c <= 1250.0 + 20.0 + 1e-3);
+    CHECK(qp_governor_step(&g, &st, 1300.0f, false, 42000, &c) == QP_WARN_MODEL_RANGE);
+    /* never beyond the limits */
+    for (uint32_t t = 43000; t <= 80000; t += 100) CHECK(qp_governor_step(&g, &st, 5000.0f, true, t, &c) == QP_OK);
+    CHECK_NEAR(c, 1800.0, 1e-3);
+    qp_governor_config bad = g;
+    bad.safe_rpm = 2000.0f;
+    CHECK(qp_governor_step(&bad, &st, 1300.0f, true, 0, &c) == QP_ERR_CONFIG);
+}
+
+static void test_schedule_lookup(void)
+{
+    qp_schedule_table t;
+    for (int i = 0; i < QP_SCHED_NM; i++) {
+        t.mass_kg[i] = (float)(6 + i);
+        for (int j = 0; j < QP_SCHED_NH; j++) t.rpm[i][j] = (float)(1250 + 10 * i + 5 * j);
+    }
+    for (int j = 0; j < QP_SCHED_NH; j++) t.density_alt_m[j] = (float)(500 * j);
+    qp_real r;
+    CHECK(qp_schedule_lookup(&t, 8.5f, 750.0f, &r) == QP_OK);
+    CHECK_NEAR(r, 1250 + 25 + 7.5, 1e-3);
+    CHECK(qp_schedule_lookup(&t, 20.0f, 750.0f, &r) == QP_WARN_MODEL_RANGE);
+    CHECK_NEAR(r, 1250 + 60 + 7.5, 1e-3);
+    CHECK(qp_schedule_lookup(&t, NAN, 0.0f, &r) == QP_ERR_NONFINITE);
+}
+
+int main(void)
+{
+    QT_RUN(test_governor);
+    QT_RUN(test_schedule_lookup);
+    return qt_done();
+}
