@@ -1,0 +1,89 @@
+/* The firmware application on the host HAL: compiled-in vehicle against the vehicle file,
+ * one estimator step per sensor row, outputs finite, governor command within limits. */
+#include "qp_test.h"
+#include "host_hal.h"
+#include "qp_app.h"
+#include "vehicle_file.h"
+#include "vehicle_responder_700.h"
+
+static void test_vehicle_matches_file(void)
+{
+    static vehicle_file vf;
+    char err[300];
+    CHECK(vehicle_file_load("host_sim/vehicles/responder_700.ini", &vf, err, sizeof err) == 0);
+    qp_rotor_def md, td;
+    qp_vehicle_def v;
+    CHECK(qp_responder_700_defs(&md, &td, &v) == QP_OK);
+    CHECK_NEAR(v.mass_kg, vf.v.mass_kg, 1e-6);
+    CHECK_NEAR(v.flat_plate_m2, vf.v.flat_plate_m2, 1e-6);
+    CHECK_NEAR(v.download_factor, vf.v.download_factor, 1e-6);
+    CHECK_NEAR(v.tail_arm_m, vf.v.tail_arm_m, 1e-6);
+    CHECK_NEAR(v.tail_gear_ratio, vf.v.tail_gear_ratio, 1e-6);
+    CHECK_NEAR(v.eff_gearbox * v.eff_motor * v.eff_esc, vf.v.eff_gearbox * vf.v.eff_motor * vf.v.eff_esc, 1e-6);
+    CHECK_NEAR(v.avionics_w, vf.v.avionics_w, 1e-6);
+    CHECK(v.cells == vf.v.cells && v.n_ocv == vf.v.n_ocv);
+    CHECK_NEAR(v.capacity_ah, vf.v.capacity_ah, 1e-6);
+    CHECK_NEAR(v.r_internal_ohm, vf.v.r_internal_ohm, 1e-6);
+    for (int i = 0; i < v.n_ocv; i++) CHECK_NEAR(v.ocv_v[i], vf.v.ocv_v[i], 1e-6);
+    CHECK_NEAR(md.radius_m, vf.main.def.radius_m, 1e-6);
+    CHECK_NEAR(md.root_cutout_m, vf.main.def.root_cutout_m, 1e-6);
+    CHECK_NEAR(md.chord_m.v[0], vf.main.def.chord_m.v[0], 1e-6);
+    CHECK(md.airfoil[0] == vf.main.def.airfoil[0] && md.n_blades == vf.main.def.n_blades);
+    CHECK_NEAR(td.radius_m, vf.tail.radius_m, 1e-6);
+    CHECK_NEAR(td.chord_m.v[0], vf.tail.chord_m.v[0], 1e-6);
+}
+
+static void test_app_on_host_hal(void)
+{
+    const char *q = getenv("QP_QOPTR");
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "%s mavlink-stream --log tests/golden/reference_log.csv --out build/app_stream.bin --rows 300 --garbage 5",
+             q ? q : "build/qoptr");
+    CHECK(system(cmd) == 0);
+    FILE *f = fopen("build/app_stream.bin", "rb");
+    CHECK(f != NULL);
+    if (!f) return;
+    static uint8_t buf[1 << 20], out[1 << 20];
+    size_t n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    static qp_rotor_def md, td;
+    static qp_rotor mr, tr;
+    static qp_vehicle_def v;
+    static qp_est_config cfg;
+    static qp_app app;
+    qp_diag d;
+    CHECK(qp_responder_700_defs(&md, &td, &v) == QP_OK);
+    CHECK(qp_rotor_init(&md, &mr, &d) == QP_OK && qp_rotor_init(&td, &tr, &d) == QP_OK);
+    qp_responder_700_est_config(&cfg, &v, &mr, &tr);
+    qp_host_hal h = {buf, n, 0, 17, out, 0, sizeof out, 0};
+    qp_hal_ops ops;
+    qp_host_hal_ops(&h, &ops);
+    CHECK(qp_app_init(&app, &ops, &cfg, 0) == QP_OK);
+    app.sensor_clock = true;
+    app.schedule = &qp_schedule_responder_700;
+    qp_responder_700_governor(&app.governor, &v);
+    while (h.in_pos < h.in_len) qp_app_poll(&app);
+    CHECK(app.steps == 300);
+    CHECK(app.parser.stats.bytes_dropped > 0); /* the garbage */
+    CHECK(isfinite(app.out.endurance_now_s) && app.out.endurance_now_s > 600);
+    CHECK(app.rpm_command >= 1250 && app.rpm_command <= 1500);
+    /* the telemetry parses back */
+    qp_mav_parser p;
+    qp_mav_parser_init(&p);
+    qp_mav_msg m;
+    int named = 0, hb = 0;
+    for (size_t i = 0; i < h.out_len; i++)
+        if (qp_mav_parse_byte(&p, out[i], &m)) {
+            named += m.msgid == QP_MAV_NAMED_VALUE_FLOAT;
+            hb += m.msgid == QP_MAV_HEARTBEAT;
+        }
+    CHECK(hb == 30 && named == 30 * 14);
+    CHECK(p.stats.bad_crc == 0);
+}
+
+int main(void)
+{
+    QT_RUN(test_vehicle_matches_file);
+    QT_RUN(test_app_on_host_hal);
+    return qt_done();
+}
