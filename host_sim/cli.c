@@ -1,6 +1,7 @@
 /* Shared helpers of the qoptr command line. */
 #include "cli.h"
 #include "qp_tables.h"
+#include "vehicle_file.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -125,4 +126,32 @@ void json_str(FILE *f, const char *key, const char *v, bool comma)
         if ((unsigned char)*p >= 0x20) fputc(*p, f);
     }
     fprintf(f, "\"%s", comma ? ", " : "");
+}
+
+bool cli_load_rotor(const char *opt, const char *path, void *out)
+{
+    char err[400];
+    if (!path) {
+        fprintf(stderr, "qoptr: %s is required\n", opt);
+        return false;
+    }
+    if (rotor_file_load(path, (rotor_file *)out, err, sizeof err)) {
+        fprintf(stderr, "qoptr: %s: %s\n", opt, err);
+        return false;
+    }
+    return true;
+}
+
+bool cli_load_vehicle(const char *opt, const char *path, void *out)
+{
+    char err[400];
+    if (!path) {
+        fprintf(stderr, "qoptr: %s is required\n", opt);
+        return false;
+    }
+    if (vehicle_file_load(path, (vehicle_file *)out, err, sizeof err)) {
+        fprintf(stderr, "qoptr: %s: %s\n", opt, err);
+        return false;
+    }
+    return true;
 }

@@ -68,16 +68,8 @@ int cmd_forward(int argc, char **argv)
     cli_args a;
     cli_init(&a, argc, argv, used);
     const char *path = cli_get(&a, "--rotor");
-    if (!path) {
-        fprintf(stderr, "qoptr: --rotor is required\n");
-        return CLI_USAGE;
-    }
     static rotor_file rf;
-    char err[300];
-    if (rotor_file_load(path, &rf, err, sizeof err)) {
-        fprintf(stderr, "qoptr: --rotor: %s\n", err);
-        return CLI_USAGE;
-    }
+    if (!cli_load_rotor("--rotor", path, &rf)) return CLI_USAGE;
     if (!rf.has_hub) {
         fprintf(stderr, "qoptr: --rotor: %s has no [hub] section (needed for forward flight)\n", path);
         return CLI_USAGE;

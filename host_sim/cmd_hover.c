@@ -122,16 +122,8 @@ int cmd_hover(int argc, char **argv)
     cli_args a;
     cli_init(&a, argc, argv, used);
     const char *path = cli_get(&a, "--rotor");
-    if (!path) {
-        fprintf(stderr, "qoptr: --rotor is required\n");
-        return CLI_USAGE;
-    }
     static rotor_file rf;
-    char err[300];
-    if (rotor_file_load(path, &rf, err, sizeof err)) {
-        fprintf(stderr, "qoptr: --rotor: %s\n", err);
-        return CLI_USAGE;
-    }
+    if (!cli_load_rotor("--rotor", path, &rf)) return CLI_USAGE;
     double thrust = NAN, coll = NAN, rpm = rf.op.rotor_speed_rpm, climb = rf.op.climb_speed_m_s;
     bool has_t = cli_get(&a, "--thrust-n") != NULL, has_c = cli_get(&a, "--collective-deg") != NULL;
     if (has_t && !cli_number(&a, "--thrust-n", &thrust, true)) return CLI_USAGE;

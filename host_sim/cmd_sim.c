@@ -96,11 +96,7 @@ int cmd_map(int argc, char **argv)
         return CLI_USAGE;
     }
     static vehicle_file vf;
-    char err[400];
-    if (vehicle_file_load(veh, &vf, err, sizeof err)) {
-        fprintf(stderr, "qoptr: --vehicle: %s\n", err);
-        return CLI_USAGE;
-    }
+    if (!cli_load_vehicle("--vehicle", veh, &vf)) return CLI_USAGE;
     static qp_perf_map m;
     if (perf_map_build(&vf, 1.0, 0.0, &m, true)) {
         fprintf(stderr, "qoptr: map: the map could not be computed\n");
@@ -208,13 +204,10 @@ int cmd_simulate(int argc, char **argv)
         return CLI_USAGE;
     }
     static vehicle_file vf;
-    char err[400];
-    if (vehicle_file_load(veh, &vf, err, sizeof err)) {
-        fprintf(stderr, "qoptr: --vehicle: %s\n", err);
-        return CLI_USAGE;
-    }
+    if (!cli_load_vehicle("--vehicle", veh, &vf)) return CLI_USAGE;
     segment seg[64];
     int ns;
+    char err[400];
     if (load_mission(mis, seg, 64, &ns, err, sizeof err)) {
         fprintf(stderr, "qoptr: --mission: %s\n", err);
         return CLI_USAGE;
@@ -402,11 +395,7 @@ int cmd_replay(int argc, char **argv)
         return CLI_USAGE;
     }
     static vehicle_file vf;
-    char err[400];
-    if (vehicle_file_load(veh, &vf, err, sizeof err)) {
-        fprintf(stderr, "qoptr: --vehicle: %s\n", err);
-        return CLI_USAGE;
-    }
+    if (!cli_load_vehicle("--vehicle", veh, &vf)) return CLI_USAGE;
     static qp_perf_map m;
     const qp_perf_map *map = &m;
     if (ds == 1.0 && de == 0.0 && !strcmp(vf.name, "responder_700")) {

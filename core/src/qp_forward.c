@@ -534,6 +534,19 @@ static qp_status check_op(const qp_forward_op *op, qp_diag *d)
 
 static bool cold_marched(const qp_forward_ws *ws) { return ws->warm; }
 
+/* Keep the recorded revolution's loads: they shape the next inflow (CT, moments, thrust
+ * distribution) and the tip-loss angles. */
+static void keep_loads(const fctx *c, qp_forward_ws *ws, qp_real *lag, qp_real *dct)
+{
+    lag[0] = c->ct;
+    lag[1] = c->cmx;
+    lag[2] = c->cmy;
+    for (unsigned i = 0; i < c->rot->n; i++) {
+        dct[i] = c->dct_r[i];
+        ws->phi_avg[i] = c->phi_sum[i];
+    }
+}
+
 /* One recorded revolution from x0 at mean inflow l0: inflow parameters set from l0 and the
  * lagged loads (ct, cmx, cmy, dct), accumulators reset. Returns the momentum residual. */
 static qp_status eval_rev(fctx *c, const qp_real *x0, qp_real l0, const qp_real *lag, const qp_real *dct, qp_real *x1,
@@ -642,13 +655,7 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             }
             for (unsigned j = 0; j < ns; j++) z[j] = qp_finite(x1[j]) ? qp_clamp(x1[j], QP_C(-0.5), QP_C(0.5)) : QP_C(0.0);
             if (qp_finite(gm)) z[ns] -= QP_C(0.5) * qp_clamp(gm, QP_C(-0.05), QP_C(0.05));
-            lag[0] = c.ct;
-            lag[1] = c.cmx;
-            lag[2] = c.cmy;
-            for (unsigned i = 0; i < rotor->n; i++) {
-                dct[i] = c.dct_r[i];
-                ws->phi_avg[i] = c.phi_sum[i];
-            }
+            keep_loads(&c, ws, lag, dct);
             have_dct = true;
             update_tip_loss(&c, ws);
         }
@@ -676,13 +683,7 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
         }
         gnorm = gmax + QP_C(10.0) * qp_fabs(gm);
         /* the recorded revolution's loads shape the next inflow and tip loss */
-        lag[0] = c.ct;
-        lag[1] = c.cmx;
-        lag[2] = c.cmy;
-        for (unsigned i = 0; i < rotor->n; i++) {
-            dct[i] = c.dct_r[i];
-            ws->phi_avg[i] = c.phi_sum[i];
-        }
+        keep_loads(&c, ws, lag, dct);
         have_dct = true;
         if (gmax < SHOOT_TOL && qp_fabs(gm) < INFLOW_TOL) {
             warn |= s;
