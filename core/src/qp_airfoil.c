@@ -178,21 +178,37 @@ qp_status qp_airfoil_coeffs(const qp_airfoil_table *t, qp_real alpha_rad, qp_rea
     if (axis_locate(t->mach, t->n_mach, mach, &im, &wm)) st |= QP_WARN_MACH_CLAMPED;
 
     qp_real cl = QP_C(0.0), cd = QP_C(0.0), cm = QP_C(0.0), dcl = QP_C(0.0);
-    unsigned nr = t->n_re > 1 ? 2u : 1u;
-    unsigned nm = t->n_mach > 1 ? 2u : 1u;
-    for (unsigned jr = 0; jr < nr; jr++) {
-        qp_real wjr = nr == 1 ? QP_C(1.0) : (jr == 0 ? QP_C(1.0) - wr : wr);
-        for (unsigned jm = 0; jm < nm; jm++) {
-            qp_real wjm = nm == 1 ? QP_C(1.0) : (jm == 0 ? QP_C(1.0) - wm : wm);
-            qp_real w = wjr * wjm;
-            size_t base = ((size_t)(ir + jr) * t->n_mach + (im + jm)) * QP_TABLE_N_ALPHA + ia;
-            qp_real l0 = (qp_real)t->cl[base], l1 = (qp_real)t->cl[base + 1];
-            cl += w * (l0 + fa * (l1 - l0));
-            dcl += w * (l1 - l0);
-            qp_real d0 = (qp_real)t->cd[base], d1 = (qp_real)t->cd[base + 1];
-            cd += w * (d0 + fa * (d1 - d0));
-            qp_real m0 = (qp_real)t->cm[base], m1 = (qp_real)t->cm[base + 1];
-            cm += w * (m0 + fa * (m1 - m0));
+    if (t->n_mach == 1) {
+        /* the common case (XFOIL tables): two Reynolds columns, no Mach axis */
+        size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + ia, b1 = t->n_re > 1 ? b0 + QP_TABLE_N_ALPHA : b0;
+        qp_real w1 = t->n_re > 1 ? wr : QP_C(0.0), w0 = QP_C(1.0) - w1;
+        qp_real l0 = w0 * (qp_real)t->cl[b0] + w1 * (qp_real)t->cl[b1];
+        qp_real l1 = w0 * (qp_real)t->cl[b0 + 1] + w1 * (qp_real)t->cl[b1 + 1];
+        qp_real d0 = w0 * (qp_real)t->cd[b0] + w1 * (qp_real)t->cd[b1];
+        qp_real d1 = w0 * (qp_real)t->cd[b0 + 1] + w1 * (qp_real)t->cd[b1 + 1];
+        qp_real m0 = w0 * (qp_real)t->cm[b0] + w1 * (qp_real)t->cm[b1];
+        qp_real m1 = w0 * (qp_real)t->cm[b0 + 1] + w1 * (qp_real)t->cm[b1 + 1];
+        cl = l0 + fa * (l1 - l0);
+        dcl = l1 - l0;
+        cd = d0 + fa * (d1 - d0);
+        cm = m0 + fa * (m1 - m0);
+    } else {
+        unsigned nr = t->n_re > 1 ? 2u : 1u;
+        unsigned nm = t->n_mach > 1 ? 2u : 1u;
+        for (unsigned jr = 0; jr < nr; jr++) {
+            qp_real wjr = nr == 1 ? QP_C(1.0) : (jr == 0 ? QP_C(1.0) - wr : wr);
+            for (unsigned jm = 0; jm < nm; jm++) {
+                qp_real wjm = nm == 1 ? QP_C(1.0) : (jm == 0 ? QP_C(1.0) - wm : wm);
+                qp_real w = wjr * wjm;
+                size_t base = ((size_t)(ir + jr) * t->n_mach + (im + jm)) * QP_TABLE_N_ALPHA + ia;
+                qp_real l0 = (qp_real)t->cl[base], l1 = (qp_real)t->cl[base + 1];
+                cl += w * (l0 + fa * (l1 - l0));
+                dcl += w * (l1 - l0);
+                qp_real d0 = (qp_real)t->cd[base], d1 = (qp_real)t->cd[base + 1];
+                cd += w * (d0 + fa * (d1 - d0));
+                qp_real m0 = (qp_real)t->cm[base], m1 = (qp_real)t->cm[base + 1];
+                cm += w * (m0 + fa * (m1 - m0));
+            }
         }
     }
     dcl /= step_rad;
