@@ -18,6 +18,7 @@ typedef struct {
 /** Workspace: last converged inflow angles, used to warm-start the next solve. */
 typedef struct {
     qp_real phi[QP_MAX_STATIONS];
+    qp_real dg[QP_MAX_STATIONS];  /**< slope of each annulus residual at its last solution */
     uint8_t n;
     bool warm;
     uint32_t evaluations; /**< annulus residual evaluations of the last call */

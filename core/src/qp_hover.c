@@ -59,9 +59,11 @@ static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g)
 }
 
 #ifdef QP_REAL_DOUBLE
+#define G_TOL QP_C(1e-13)
 #define PHI_TOL QP_C(1e-10)
 #define CT_RTOL QP_C(1e-9)
 #else
+#define G_TOL QP_C(1e-8) /* residual tolerance: phi within about 1e-7 rad (|dg/dphi| ~ 0.1) */
 #define PHI_TOL QP_C(2e-6)
 #define CT_RTOL QP_C(2e-5)
 #endif
@@ -72,7 +74,7 @@ static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g)
  * lift there), widened to 89 deg if needed. A warm start narrows the bracket around the
  * previous phi. Evaluations are bounded by QP_HOVER_MAX_ANNULUS_EVALS.
  */
-static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real *phi, unsigned *evals)
+static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, bool warm, qp_real *phi, unsigned *evals)
 {
     qp_real lo = qp_atan2(a->lc, a->r), glo, ghi;
     qp_real hi_max = QP_C(89.0) * QP_DEG;
@@ -81,33 +83,50 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
     qp_real hi = qp_min(qp_max(a->theta + QP_C(25.0) * QP_DEG, lo + QP_C(0.05)), hi_max);
 
     if (warm && phi_prev > lo && phi_prev < hi_max) {
-        qp_real gp;
-        s = annulus_residual(a, phi_prev, &gp);
+        /* Warm start: Newton steps with the slope remembered from the last solution, then
+         * Brent as soon as the root is bracketed. Usually two or three evaluations. */
+        qp_real x0 = phi_prev, g0;
+        s = annulus_residual(a, x0, &g0);
         n++;
         if (QP_IS_ERROR(s)) return s;
-        qp_real step = qp_max(QP_C(0.02) * qp_fabs(phi_prev), QP_C(2e-3));
-        if (gp == QP_C(0.0)) {
-            *phi = phi_prev;
-            *evals = n;
-            return annulus_at(a, phi_prev) | st;
-        }
-        qp_real x2 = gp > QP_C(0.0) ? qp_min(phi_prev + step, hi) : qp_max(phi_prev - step, lo);
-        qp_real g2;
-        s = annulus_residual(a, x2, &g2);
-        n++;
-        if (QP_IS_ERROR(s)) return s;
-        if ((gp > QP_C(0.0)) != (g2 > QP_C(0.0))) {
-            qp_real r;
-            qp_real xa = gp > QP_C(0.0) ? phi_prev : x2, fa = gp > QP_C(0.0) ? gp : g2;
-            qp_real xb = gp > QP_C(0.0) ? x2 : phi_prev, fb = gp > QP_C(0.0) ? g2 : gp;
-            s = qp_root_brent(annulus_residual, a, xa, fa, xb, fb, PHI_TOL, QP_C(0.0),
-                              QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
-            n += nb;
+        qp_real sl = (*slope < QP_C(0.0) && qp_finite(*slope)) ? *slope : QP_C(-0.1);
+        for (unsigned k = 0; k < 3; k++) {
+            if (qp_fabs(g0) <= G_TOL) {
+                *phi = x0;
+                *evals = n;
+                return annulus_at(a, x0) | st;
+            }
+            qp_real x1 = qp_clamp(x0 - g0 / sl, lo, hi_max), g1;
+            if (x1 == x0) break;
+            s = annulus_residual(a, x1, &g1);
+            n++;
             if (QP_IS_ERROR(s)) return s;
-            st |= s & QP_WARN_NOT_CONVERGED;
-            *phi = r;
+            if (g1 != g0) {
+                qp_real ns = (g1 - g0) / (x1 - x0);
+                if (ns < QP_C(0.0) && qp_finite(ns)) sl = ns;
+            }
+            if ((g0 > QP_C(0.0)) != (g1 > QP_C(0.0)) && qp_fabs(g1) > G_TOL) {
+                qp_real r;
+                qp_real xa = g0 > QP_C(0.0) ? x0 : x1, fa = g0 > QP_C(0.0) ? g0 : g1;
+                qp_real xb = g0 > QP_C(0.0) ? x1 : x0, fb = g0 > QP_C(0.0) ? g1 : g0;
+                s = qp_root_brent(annulus_residual, a, xa, fa, xb, fb, PHI_TOL, G_TOL,
+                                  QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
+                n += nb;
+                if (QP_IS_ERROR(s)) return s;
+                st |= s & QP_WARN_NOT_CONVERGED;
+                *slope = sl;
+                *phi = r;
+                *evals = n;
+                return st | (annulus_at(a, r) & ~QP_WARN_NOT_CONVERGED);
+            }
+            x0 = x1;
+            g0 = g1;
+            *slope = sl;
+        }
+        if (qp_fabs(g0) <= G_TOL) {
+            *phi = x0;
             *evals = n;
-            return st | (annulus_at(a, r) & ~QP_WARN_NOT_CONVERGED);
+            return annulus_at(a, x0) | st;
         }
         /* previous phi too far off: fall back to the full bracket */
     }
@@ -135,7 +154,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, bool warm, qp_real 
         return annulus_at(a, hi) | QP_WARN_NOT_CONVERGED;
     }
     qp_real r;
-    s = qp_root_brent(annulus_residual, a, lo, glo, hi, ghi, PHI_TOL, QP_C(0.0),
+    s = qp_root_brent(annulus_residual, a, lo, glo, hi, ghi, PHI_TOL, G_TOL,
                       QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
     n += nb;
     if (QP_IS_ERROR(s)) return s;
@@ -220,9 +239,11 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         a.root = op->root_loss && rotor->r0 > QP_C(0.0);
         a.phi_last = QP_HUGE;
         a.st_last = QP_OK;
-        qp_real phi;
-        unsigned n;
-        qp_status s = solve_annulus(&a, warm ? ws->phi[i] : QP_C(0.0), warm, &phi, &n);
+        qp_real phi = QP_C(0.0);
+        unsigned n = 0;
+        qp_real slope = warm ? ws->dg[i] : QP_C(0.0);
+        qp_status s = solve_annulus(&a, warm ? ws->phi[i] : QP_C(0.0), &slope, warm, &phi, &n);
+        next.dg[i] = slope;
         evals += n;
         if (QP_IS_ERROR(s)) return s;
         st |= s;
