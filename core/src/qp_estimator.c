@@ -104,6 +104,21 @@ qp_status qp_est_init(const qp_est_config *cfg, qp_est_state *st, qp_diag *d)
     if (!qp_finite(cfg->input_tau_s) || cfg->input_tau_s < QP_C(0.0)) return fail(d, "input_tau_s", QP_ERR_CONFIG);
     memset(st, 0, sizeof *st);
     if (qp_hover_ws_reset(&st->main_ws) != QP_OK || qp_hover_ws_reset(&st->tail_ws) != QP_OK) return QP_ERR_NULL;
+    if (cfg->main_rotor != NULL) {
+        /* Warm the hover branch once here (ISA sea level, nominal rotor speed), so that no step
+         * pays for a cold trim: init is one-time work, the step is the bounded one. */
+        qp_forward_op op;
+        memset(&op, 0, sizeof op);
+        op.rotor_speed_rpm = cfg->vehicle->rpm_nominal;
+        qp_power pw;
+        qp_diag dw = {0};
+        if (qp_atmosphere_isa(QP_C(0.0), QP_C(0.0), &op.air, &dw) == QP_OK &&
+            QP_IS_ERROR(qp_vehicle_power(cfg->vehicle, cfg->main_rotor, NULL, cfg->tail_rotor, &op, cfg->mass_kg,
+                                         QP_C(0.0), QP_C(0.0), &st->main_ws, &st->tail_ws, NULL, &pw, &dw))) {
+            /* not fatal: the first step then starts cold */
+            if (qp_hover_ws_reset(&st->main_ws) != QP_OK || qp_hover_ws_reset(&st->tail_ws) != QP_OK) return QP_ERR_NULL;
+        }
+    }
     return QP_OK;
 }
 

@@ -20,8 +20,10 @@ rows=${FW_ROWS:-600}
 "$qoptr" fw-replay --stream "$out/stream.bin" --out "$out/host.bin" 2>/dev/null || exit 1
 "$qoptr" mavlink-dump "$out/host.bin" > "$out/host.txt"
 
+runs=0
 run() { # name stream
-  port=$((5600 + $(date +%N | cut -c1-3) % 300))
+  runs=$((runs + 1))
+  port=$((5600 + ($$ % 150) * 2 + runs))
   python3 tests/firmware/feed_serial.py "$port" "$2" "$out/$1.bin" &
   feeder=$!
   # -icount shift=0: one instruction per virtual nanosecond, so SysTick (168 MHz) counts
