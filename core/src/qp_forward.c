@@ -320,7 +320,7 @@ static void revolution(fctx *c, const qp_real *x0, qp_real *x1, bool rec)
     for (unsigned j = 0; j < ns; j++) x1[j] = x[j];
 }
 
-/* Dense solve for the Newton steps (n <= 7, partial pivoting). */
+/* Dense solve for the Newton steps of the trim and the periodic state (n <= 7, partial pivoting). */
 static bool solve_dense(unsigned n, qp_real a[MAX_STATE + 1][MAX_STATE + 1], qp_real *b)
 {
     for (unsigned col = 0; col < n; col++) {
@@ -346,38 +346,6 @@ static bool solve_dense(unsigned n, qp_real a[MAX_STATE + 1][MAX_STATE + 1], qp_
         qp_real acc = b[r];
         for (unsigned k = (unsigned)r + 1; k < n; k++) acc -= a[r][k] * b[k];
         b[r] = acc / a[r][r];
-    }
-    return true;
-}
-
-/* Solve (J - I) dx = -g for small dense systems (Gaussian elimination with partial pivoting). */
-static bool solve_linear(unsigned n, qp_real a[MAX_STATE][MAX_STATE], qp_real *b)
-{
-    for (unsigned col = 0; col < n; col++) {
-        unsigned piv = col;
-        for (unsigned r = col + 1; r < n; r++)
-            if (qp_fabs(a[r][col]) > qp_fabs(a[piv][col])) piv = r;
-        if (qp_fabs(a[piv][col]) < QP_C(1e-20)) return false;
-        if (piv != col) {
-            for (unsigned k = 0; k < n; k++) {
-                qp_real t = a[col][k];
-                a[col][k] = a[piv][k];
-                a[piv][k] = t;
-            }
-            qp_real t = b[col];
-            b[col] = b[piv];
-            b[piv] = t;
-        }
-        for (unsigned r = col + 1; r < n; r++) {
-            qp_real f = a[r][col] / a[col][col];
-            for (unsigned k = col; k < n; k++) a[r][k] -= f * a[col][k];
-            b[r] -= f * b[col];
-        }
-    }
-    for (int r = (int)n - 1; r >= 0; r--) {
-        qp_real s = b[r];
-        for (unsigned k = (unsigned)r + 1; k < n; k++) s -= a[r][k] * b[k];
-        b[r] = s / a[r][r];
     }
     return true;
 }
@@ -845,7 +813,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
             return s;
         }
         /* finite-difference Jacobian of the residuals in the controls (warm-started solves) */
-        qp_real J[MAX_STATE][MAX_STATE];
+        qp_real J[MAX_STATE + 1][MAX_STATE + 1];
         for (unsigned j = 0; j < nu; j++) {
             qp_forward_op p = o;
             qp_real h = QP_C(0.2) * QP_DEG;
@@ -866,7 +834,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
             for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
         }
         qp_real dx[3] = {-res[0], -res[1], -res[2]};
-        if (!solve_linear(nu, J, dx)) break;
+        if (!solve_dense(nu, J, dx)) break;
         for (unsigned j = 0; j < nu; j++) *u[j] += qp_clamp(dx[j], QP_C(-3.0) * QP_DEG, QP_C(3.0) * QP_DEG);
         if (qp_fabs(o.collective_rad) > QP_C(0.7) || qp_fabs(o.shaft_angle_rad) > QP_C(0.7)) break;
     }
