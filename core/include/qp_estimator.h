@@ -12,7 +12,7 @@
 
 typedef struct {
     float speed_m_s[QP_MAP_NV], mass_kg[QP_MAP_NM], density_kg_m3[QP_MAP_ND], rpm[QP_MAP_NR];
-    /** [rpm][density][mass][speed], electrical power in W; NaN-free (validated) */
+    /** [rpm][density][mass][speed], electrical power in W; validated to hold no NaN */
     float power_w[QP_MAP_NR][QP_MAP_ND][QP_MAP_NM][QP_MAP_NV];
 } qp_perf_map;
 

@@ -10,7 +10,7 @@ static qp_status fail(qp_diag *d, const char *field, qp_status s)
 
 static qp_real bezier_1d(const qp_real *p, unsigned n, qp_real t)
 {
-    /* de Casteljau on a copy: stable and allocation-free (n <= QP_MAX_SHAPE_POINTS). */
+    /* de Casteljau on a copy: stable, no heap, n <= QP_MAX_SHAPE_POINTS. */
     qp_real w[QP_MAX_SHAPE_POINTS];
     for (unsigned i = 0; i < n; i++) w[i] = p[i];
     for (unsigned k = n - 1; k > 0; k--)
