@@ -95,7 +95,7 @@ bench: $(BUILD)/tests/bench/bench_core
 	@$(BUILD)/tests/bench/bench_core
 	@if command -v valgrind >/dev/null; then \
 	  echo "instruction counts (valgrind callgrind, inclusive, one call):"; \
-	  for t in lookup1000:bench_target_lookup1000 solve-cold:bench_target_solve trim-cold:bench_target_trim \
+	  for t in lookup1000:bench_target_lookup1000 solve-cold:bench_target_solve solve-warm:bench_target_solve trim-cold:bench_target_trim \
 	           trim-warm:bench_target_trim est-hover:bench_target_est_step est-cruise:bench_target_est_step \
 	           map-slice:bench_target_map_slice forward-solve-36x40:bench_target_revolution \
 	           forward-trim-36x40:bench_target_forward_trim forward-trim-24x20:bench_target_forward_trim; do \

@@ -19,6 +19,8 @@ typedef struct {
 typedef struct {
     qp_real phi[QP_MAX_STATIONS];
     qp_real dg[QP_MAX_STATIONS];  /**< slope of each annulus residual at its last solution */
+    qp_real dphi_dth[QP_MAX_STATIONS]; /**< sensitivity of phi to collective, from the last two solves */
+    qp_real collective_rad;       /**< collective of the last solve */
     uint8_t n;
     bool warm;
     uint32_t evaluations; /**< annulus residual evaluations of the last call */
@@ -52,6 +54,8 @@ typedef struct {
 #define QP_HOVER_MAX_ANNULUS_EVALS 64
 /** Worst-case rotor solves in one trim (bracketing march + root refinement + stall search). */
 #define QP_HOVER_MAX_TRIM_SOLVES 80
+/** Secant steps tried before the bracketing march (each one rotor solve, within the bound above). */
+#define QP_HOVER_SECANT_STEPS 6
 
 /** Start a workspace cold. @return QP_OK or QP_ERR_NULL. */
 QP_MUST_CHECK qp_status qp_hover_ws_reset(qp_hover_ws *ws);
@@ -73,7 +77,8 @@ QP_MUST_CHECK qp_status qp_hover_solve(const qp_rotor *rotor, const qp_hover_op 
                                        qp_diag *diag);
 
 /**
- * Trim the collective to a thrust target (safeguarded secant in a bracket).
+ * Trim the collective to a thrust target: safeguarded secant steps from the initial guess (or
+ * the previous trim in this workspace), falling back to a bracketing march and Brent's method.
  * @return as qp_hover_solve, plus QP_WARN_STALL when the target exceeds the rotor's maximum
  *         thrust (the maximum-thrust state is returned) and QP_WARN_NOT_CONVERGED when the solve
  *         bound QP_HOVER_MAX_TRIM_SOLVES is reached (best state returned); QP_ERR_RANGE for a

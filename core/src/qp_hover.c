@@ -219,6 +219,7 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
     qp_real rho = op->air.density_kg_m3;
     qp_real lc = op->climb_speed_m_s / vt;
     bool warm = ws->warm && ws->n == rotor->n;
+    qp_real dth = warm ? collective - ws->collective_rad : QP_C(0.0);
     qp_status st = QP_OK;
     qp_real ct = QP_C(0.0), cp = QP_C(0.0), cpi = QP_C(0.0), cpo = QP_C(0.0), mroot = QP_C(0.0);
     uint32_t evals = 0;
@@ -242,8 +243,32 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         qp_real phi = QP_C(0.0);
         unsigned n = 0;
         qp_real slope = warm ? ws->dg[i] : QP_C(0.0);
-        qp_status s = solve_annulus(&a, warm ? ws->phi[i] : QP_C(0.0), &slope, warm, &phi, &n);
+        /* Warm guess: the last phi moved by its remembered sensitivity to collective (the
+         * collective is what a trim changes), so the Newton steps start close. */
+        qp_real guess = warm ? ws->phi[i] + ws->dphi_dth[i] * dth : QP_C(0.0);
+        bool start = warm;
+        if (!warm) {
+            /* Cold guess: the closed-form inflow of linear blade element momentum theory
+             * (lift slope 5.7 per rad, F = 1), lambda = sqrt(b^2 + sigma a theta r / 8) - b with
+             * b = sigma a / 16 - lc / 2, and the residual slope -(sigma a / 2 + 8 r phi). Newton
+             * steps from it, falling back to the full bracket when it is no good. */
+            const qp_real a_lift = QP_C(5.7);
+            qp_real b = a.sigma * a_lift / QP_C(16.0) - QP_C(0.5) * lc;
+            qp_real disc = b * b + a.sigma * a_lift * a.theta * a.r / QP_C(8.0);
+            if (disc > QP_C(0.0) && a.theta > QP_C(0.0)) {
+                qp_real lam = qp_sqrt(disc) - b;
+                guess = qp_atan2(lam, a.r);
+                slope = -(QP_C(0.5) * a.sigma * a_lift + QP_C(8.0) * a.r * guess);
+                start = qp_finite(guess) && qp_finite(slope);
+            }
+        }
+        qp_status s = solve_annulus(&a, guess, &slope, start, &phi, &n);
         next.dg[i] = slope;
+        /* dphi/dtheta lies in [0, 1] for a lifting section (more pitch, more inflow, but less
+         * than one for one); updated only when the collective moved enough to measure it. */
+        next.dphi_dth[i] = warm ? ws->dphi_dth[i] : QP_C(0.0);
+        if (warm && qp_fabs(dth) > QP_C(1e-5))
+            next.dphi_dth[i] = qp_clamp((phi - ws->phi[i]) / dth, QP_C(0.0), QP_C(1.0));
         evals += n;
         if (QP_IS_ERROR(s)) return s;
         st |= s;
@@ -300,6 +325,7 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         if (op->climb_speed_m_s > QP_C(-2.0) * vh) st |= QP_WARN_VORTEX_RING;
     }
     next.n = rotor->n;
+    next.collective_rad = collective;
     next.warm = true;
     next.evaluations = evals;
     next.trim_warm = ws->trim_warm;
@@ -394,6 +420,26 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     s = trim_fn(&t, x, &fx);
     if (QP_IS_ERROR(s)) return s;
     qp_status warn = s;
+    /* Safeguarded secant phase: near the answer CT(theta) is smooth and monotonic, so secant
+     * steps converge superlinearly (a warm retrim usually needs two solves). The phase gives up
+     * at the first sign of trouble (slope not positive, residual not halving, step limit hit)
+     * and leaves the bracketing march below to continue from the best point so far. */
+    for (unsigned k = 0; k < QP_HOVER_SECANT_STEPS && qp_fabs(fx) > ftol && t.solves < max_solves; k++) {
+        qp_real step = -fx / slope;
+        const qp_real lim = QP_C(2.0) * QP_DEG;
+        if (qp_fabs(step) > lim) break;
+        qp_real xn = qp_clamp(x + step, th_min, th_max), fn;
+        if (xn == x) break;
+        s = trim_fn(&t, xn, &fn);
+        if (QP_IS_ERROR(s)) return s;
+        qp_real sl = (fn - fx) / (xn - x);
+        bool ok = sl > QP_C(0.0) && qp_finite(sl) && qp_fabs(fn) < QP_C(0.5) * qp_fabs(fx);
+        if (sl > QP_C(0.0) && qp_finite(sl)) slope = sl;
+        if (!ok && qp_fabs(fn) >= qp_fabs(fx)) break; /* keep the better point */
+        x = xn;
+        fx = fn;
+        if (!ok) break;
+    }
     /* Bracketing march: steps from the local slope, at most 2 deg (so the first thrust maximum,
      * blade stall, is not stepped over onto the post-stall branch), at least 0.1 deg. */
     qp_real xp = x, fp = fx;

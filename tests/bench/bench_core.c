@@ -229,6 +229,12 @@ int main(int argc, char **argv)
         /* one call of a target, for instruction counting */
         if (!strcmp(argv[2], "lookup1000")) bench_target_lookup1000();
         else if (!strcmp(argv[2], "solve-cold")) bench_target_solve(&ws);
+        else if (!strcmp(argv[2], "solve-warm")) {
+            qp_hover_result r;
+            for (int i = 0; i < 3; i++) /* not counted: converge the workspace at this collective */
+                if (qp_hover_solve(&rot, &rf.op, 0.0917f, &ws, &r, NULL, &d) >= 0) sink += r.power_w;
+            bench_target_solve(&ws);
+        }
         else if (!strcmp(argv[2], "trim-cold")) bench_target_trim(&ws, 82.42f);
         else if (!strncmp(argv[2], "est-", 4)) return est_once(argv[2]);
         else if (!strcmp(argv[2], "map-slice")) bench_target_map_slice();
@@ -247,6 +253,19 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[2], "trim-warm")) {
             bench_warmup_trim(&ws); /* previous trim at 82.42 N (not counted) */
             bench_target_trim(&ws, 83.5f);
+        } else if (!strcmp(argv[2], "trim-detail")) {
+            /* not a benchmark: how a cold trim and a warm retrim spend their rotor solves */
+            qp_hover_result r;
+            const qp_real t_n[3] = {82.42f, 83.5f, 82.0f};
+            for (int i = 0; i < 3; i++) {
+                qp_status st = qp_hover_trim(&rot, &rf.op, t_n[i], &ws, &r, NULL, &d);
+                printf("trim %.2f N (%s): status %d, %u rotor solves, %u annulus evaluations\n", (double)t_n[i],
+                       i ? "warm" : "cold", (int)st, (unsigned)r.trim_iterations, (unsigned)r.evaluations);
+            }
+            for (int i = 0; i < 3; i++) {
+                qp_status st = qp_hover_solve(&rot, &rf.op, 0.0917f, &ws, &r, NULL, &d);
+                printf("solve at 0.0917 rad: status %d, %u annulus evaluations\n", (int)st, (unsigned)r.evaluations);
+            }
         } else return 2;
         return 0;
     }
@@ -282,13 +301,17 @@ int main(int argc, char **argv)
     t1 = now_s();
     printf("  hover trim, cold start:    %8.2f us per call\n", (t1 - t0) / m * 1e6);
     qp_hover_result r;
+    double solves = 0.0, evals = 0.0;
     t0 = now_s();
     for (int k = 0; k < m; k++) {
         /* the flight-code pattern: thrust changes a little between calls */
         if (qp_hover_trim(&rot, &rf.op, 82.42f + (qp_real)(k % 7) * 0.3f, &ws, &r, NULL, &d) >= 0) sink += r.power_w;
+        solves += r.trim_iterations;
+        evals += r.evaluations;
     }
     t1 = now_s();
-    printf("  hover trim, warm start:    %8.2f us per call\n", (t1 - t0) / m * 1e6);
+    printf("  hover trim, warm start:    %8.2f us per call (mean %.2f rotor solves, %.0f annulus evaluations)\n",
+           (t1 - t0) / m * 1e6, solves / m, evals / m);
     bench_estimator();
     bench_forward(36, 40);
     bench_forward(24, 20);
