@@ -167,6 +167,15 @@ bool qp_mav_decode(const qp_mav_msg *m, qp_mav_inputs *in)
 {
     const uint8_t *p = m->payload;
     switch (m->msgid) {
+    case QP_MAV_HEARTBEAT:
+        /* wire order: custom_mode u32, type, autopilot, base_mode, system_status, mavlink_version */
+        in->hb_sysid = m->sysid;
+        in->hb_type = p[4];
+        in->hb_autopilot = p[5];
+        in->hb_base_mode = p[6];
+        in->hb_system_status = p[7];
+        in->have_heartbeat = true;
+        return true;
     case QP_MAV_SCALED_PRESSURE:
         in->press_abs_pa = qp_mav_get_f32(p + 4) * 100.0f;                       /* hPa */
         in->temperature_k = (float)qp_mav_get_i16(p + 12) * 0.01f + 273.15f;    /* cdegC */

@@ -80,7 +80,8 @@ void qp_mav_put_f32(uint8_t *p, float v);
 
 /* Decoded inputs (units of the estimator) and encoders for the outputs. */
 typedef struct {
-    bool have_pressure, have_hud, have_battery, have_rpm;
+    bool have_pressure, have_hud, have_battery, have_rpm, have_heartbeat;
+    uint8_t hb_sysid, hb_type, hb_autopilot, hb_base_mode, hb_system_status; /* HEARTBEAT */
     float press_abs_pa, temperature_k;                /* SCALED_PRESSURE */
     float airspeed_m_s, groundspeed_m_s, climb_m_s;   /* VFR_HUD */
     float voltage_v, current_a, consumed_ah;          /* BATTERY_STATUS */
@@ -89,6 +90,10 @@ typedef struct {
 
 /** Apply a received message to the inputs. Returns true if the message was one of the inputs. */
 bool qp_mav_decode(const qp_mav_msg *m, qp_mav_inputs *in);
+
+#define QP_MAV_AUTOPILOT_INVALID 8u   /**< MAV_AUTOPILOT_INVALID: not a flight controller */
+#define QP_MAV_TYPE_GCS 6u            /**< MAV_TYPE_GCS */
+#define QP_MAV_MODE_FLAG_SAFETY_ARMED 0x80u
 
 /** HEARTBEAT of an onboard component (MAV_TYPE_ONBOARD_CONTROLLER, autopilot invalid). */
 size_t qp_mav_heartbeat(uint8_t *frame, uint8_t seq, uint8_t sysid, uint8_t compid);

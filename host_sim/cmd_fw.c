@@ -17,8 +17,11 @@ int cmd_mavlink_stream(int argc, char **argv)
     cli_args a;
     cli_init(&a, argc, argv, used);
     const char *log = cli_get(&a, "--log"), *out = cli_get(&a, "--out");
-    double rows = 1e9, garbage = 0;
-    if (!cli_number(&a, "--rows", &rows, false) || !cli_number(&a, "--garbage", &garbage, false)) return CLI_USAGE;
+    double rows = 1e9, garbage = 0, sysid = 1;
+    if (!cli_number(&a, "--rows", &rows, false) || !cli_number(&a, "--garbage", &garbage, false) ||
+        !cli_number(&a, "--sysid", &sysid, false))
+        return CLI_USAGE;
+    bool heartbeat = !cli_flag(&a, "--no-heartbeat");
     if (!cli_all_used(&a)) return CLI_USAGE;
     if (!log || !out) {
         fprintf(stderr, "qoptr: mavlink-stream needs --log LOG.csv --out STREAM.bin\n");
@@ -40,11 +43,22 @@ int cmd_mavlink_stream(int argc, char **argv)
                    &v[8], &v[9]) != 10)
             continue;
         uint8_t p[54];
+        uint8_t sys = (uint8_t)sysid;
+        if (heartbeat && n % 10 == 0) {
+            /* the autopilot's 1 Hz HEARTBEAT: a helicopter, ArduPilot, armed, active */
+            memset(p, 0, sizeof p);
+            p[4] = 4;
+            p[5] = 3;
+            p[6] = 0x81;
+            p[7] = 4;
+            p[8] = 3;
+            fwrite(fr, 1, qp_mav_encode(fr, seq++, sys, 1, QP_MAV_HEARTBEAT, p, 9), o);
+        }
         memset(p, 0, sizeof p);
         qp_mav_put_f32(p + 0, (float)v[4]);
         qp_mav_put_f32(p + 4, (float)v[5]);
         qp_mav_put_f32(p + 12, (float)v[6]);
-        fwrite(fr, 1, qp_mav_encode(fr, seq++, 1, 1, QP_MAV_VFR_HUD, p, 20), o);
+        fwrite(fr, 1, qp_mav_encode(fr, seq++, sys, 1, QP_MAV_VFR_HUD, p, 20), o);
         memset(p, 0, sizeof p);
         qp_mav_put_u32(p, (uint32_t)lround(v[9] * 1000.0));
         for (int i = 0; i < 10; i++) p[10 + 2 * i] = p[11 + 2 * i] = 0xFF;
@@ -54,17 +68,17 @@ int cmd_mavlink_stream(int argc, char **argv)
         int16_t ca = (int16_t)lround(v[8] * 100.0);
         p[30] = (uint8_t)ca;
         p[31] = (uint8_t)((uint16_t)ca >> 8);
-        fwrite(fr, 1, qp_mav_encode(fr, seq++, 1, 1, QP_MAV_BATTERY_STATUS, p, 36), o);
+        fwrite(fr, 1, qp_mav_encode(fr, seq++, sys, 1, QP_MAV_BATTERY_STATUS, p, 36), o);
         memset(p, 0, sizeof p);
         qp_mav_put_f32(p, (float)v[3]);
-        fwrite(fr, 1, qp_mav_encode(fr, seq++, 1, 1, QP_MAV_RPM, p, 8), o);
+        fwrite(fr, 1, qp_mav_encode(fr, seq++, sys, 1, QP_MAV_RPM, p, 8), o);
         memset(p, 0, sizeof p);
         qp_mav_put_u32(p, (uint32_t)v[0]);
         qp_mav_put_f32(p + 4, (float)(v[1] / 100.0));
         int16_t cdeg = (int16_t)lround((v[2] - 273.15) * 100.0);
         p[12] = (uint8_t)cdeg;
         p[13] = (uint8_t)((uint16_t)cdeg >> 8);
-        fwrite(fr, 1, qp_mav_encode(fr, seq++, 1, 1, QP_MAV_SCALED_PRESSURE, p, 14), o);
+        fwrite(fr, 1, qp_mav_encode(fr, seq++, sys, 1, QP_MAV_SCALED_PRESSURE, p, 14), o);
         for (int g = 0; g < (int)garbage; g++) { /* garbage between rows, start bytes included */
             s = s * 1103515245u + 12345u;
             uint8_t b = (uint8_t)(s >> 16);
@@ -103,7 +117,7 @@ int cmd_fw_replay(int argc, char **argv)
     if (qp_responder_700_defs(&md, &td, &v) != QP_OK || qp_rotor_init(&md, &mr, &d) != QP_OK || qp_rotor_init(&td, &tr, &d) != QP_OK)
         return 1;
     qp_responder_700_est_config(&cfg, &v, &mr, &tr);
-    qp_host_hal h = {buf, n, 0, 64, obuf, 0, sizeof obuf, 0};
+    qp_host_hal h = {buf, n, 0, 64, obuf, 0, sizeof obuf, 0, NULL};
     qp_hal_ops ops;
     qp_host_hal_ops(&h, &ops);
     if (qp_app_init(&app, &ops, &cfg, 0) != QP_OK) return 1;
@@ -114,8 +128,9 @@ int cmd_fw_replay(int argc, char **argv)
     FILE *o = fopen(out, "wb");
     if (!o) return 1;
     fwrite(obuf, 1, h.out_len, o);
-    fprintf(stderr, "fw-replay: %u steps, %u frames ok, %u bad crc, %u unknown, %u bad length\n", app.steps,
-            app.parser.stats.ok, app.parser.stats.bad_crc, app.parser.stats.unknown_id, app.parser.stats.bad_length);
+    fprintf(stderr, "fw-replay: %u steps, %u frames ok, %u bad crc, %u unknown, %u bad length; worst step %u annulus evaluations (step %u)\n",
+            app.steps, app.parser.stats.ok, app.parser.stats.bad_crc, app.parser.stats.unknown_id, app.parser.stats.bad_length,
+            app.worst_step_evals, app.worst_step_index);
     return fclose(o) ? 1 : 0;
 }
 

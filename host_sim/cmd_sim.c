@@ -2,6 +2,8 @@
  * battery and noisy sensors, and the onboard estimator run over a sensor log. */
 #include "cli.h"
 #include "estimator_host.h"
+#include "host_hal.h"
+#include "qp_app.h"
 #include "svg.h"
 
 #include <math.h>
@@ -276,16 +278,12 @@ int cmd_simulate(int argc, char **argv)
 }
 
 /* ---- replay --------------------------------------------------------------------------------- */
-static void parse_field(const char *s, uint32_t t, qp_sample *out)
+/* A log field into a host-HAL sensor reading: empty = no reading this row (the last one ages);
+ * "nan" is a reading of NaN, which the estimator must reject. */
+static void parse_field(const char *s, qp_host_value *out)
 {
-    out->t_ms = t;
-    if (!s || !*s) {
-        out->valid = false;
-        out->value = 0;
-        return;
-    }
-    out->valid = true;
-    out->value = (qp_real)strtod(s, NULL); /* "nan" gives NaN: the estimator must reject it */
+    out->have = s && *s;
+    out->v = out->have ? (float)strtod(s, NULL) : 0.0f;
 }
 
 int replay_log(const char *log, const qp_est_config *cfg, FILE *out, est_trace *trace)
@@ -306,6 +304,17 @@ int replay_log(const char *log, const qp_est_config *cfg, FILE *out, est_trace *
     if (out)
         fprintf(out, "time_s,power_meas_w,power_pred_raw_w,power_pred_corr_w,correction,soc,true_soc,endurance_corr_s,"
                      "endurance_raw_s,true_endurance_s,best_endurance_speed_mps,endurance_best_s,flags\n");
+    /* The log's rows reach the estimator through the host port of the HAL and the firmware's
+     * sensor path (qp_app_read_sensors), on the log's clock: the replay runs as the firmware. */
+    static qp_host_sensors sens;
+    memset(&sens, 0, sizeof sens);
+    qp_host_hal h;
+    memset(&h, 0, sizeof h);
+    h.sensors = &sens;
+    qp_hal_ops ops;
+    qp_host_hal_ops(&h, &ops);
+    qp_est_inputs in;
+    memset(&in, 0, sizeof in);
     int n = 0;
     while (fgets(line, sizeof line, f)) {
         char *fld[16] = {0};
@@ -320,21 +329,22 @@ int replay_log(const char *log, const qp_est_config *cfg, FILE *out, est_trace *
             p = c + 1;
         }
         if (k < 13) continue;
-        if (!strcmp(fld[0], "reset")) { /* a reset mid-flight: the state is lost */
+        if (!strcmp(fld[0], "reset")) { /* a reset mid-flight: the state (and RAM) is lost */
             if (qp_est_init(cfg, &st, &d) != QP_OK) break;
+            memset(&in, 0, sizeof in);
             continue;
         }
-        uint32_t t = (uint32_t)strtoul(fld[0], NULL, 10);
-        qp_est_inputs in;
-        parse_field(fld[1], t, &in.static_pressure_pa);
-        parse_field(fld[2], t, &in.oat_k);
-        parse_field(fld[3], t, &in.rotor_rpm);
-        parse_field(fld[4], t, &in.airspeed_m_s);
-        parse_field(fld[5], t, &in.groundspeed_m_s);
-        parse_field(fld[6], t, &in.climb_m_s);
-        parse_field(fld[7], t, &in.battery_v);
-        parse_field(fld[8], t, &in.battery_a);
-        parse_field(fld[9], t, &in.consumed_ah);
+        h.now_ms = (uint32_t)strtoul(fld[0], NULL, 10);
+        parse_field(fld[1], &sens.pressure_pa);
+        parse_field(fld[2], &sens.oat_k);
+        parse_field(fld[3], &sens.rpm);
+        parse_field(fld[4], &sens.airspeed_m_s);
+        parse_field(fld[5], &sens.groundspeed_m_s);
+        parse_field(fld[6], &sens.climb_m_s);
+        parse_field(fld[7], &sens.volts);
+        parse_field(fld[8], &sens.amps);
+        uint32_t t = ops.now_ms(ops.ctx);
+        qp_app_read_sensors(&ops, t, &in);
         qp_est_out o;
         if (QP_IS_ERROR(qp_est_step(cfg, &st, &in, t, &o))) break;
         double tsoc = strtod(fld[11], NULL), tend = strtod(fld[12], NULL);

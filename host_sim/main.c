@@ -28,7 +28,7 @@ static void usage(FILE *f)
             "  simulate    --vehicle FILE --mission FILE --out LOG.csv [--seed N]\n"
             "  replay      --vehicle FILE --log LOG.csv --out EST.csv [--plot F.svg] [--model-drag-scale S]\n"
             "              [--model-eff-delta D]\n"
-            "  mavlink-stream --log LOG.csv --out STREAM.bin [--rows N] [--garbage BYTES_PER_ROW]\n"
+            "  mavlink-stream --log LOG.csv --out STREAM.bin [--rows N] [--garbage BYTES_PER_ROW] [--sysid N] [--no-heartbeat]\n"
             "  fw-replay   --stream STREAM.bin --out TELEMETRY.bin   (the firmware application on the host HAL)\n"
             "  mavlink-dump TELEMETRY.bin                             (NAMED_VALUE_FLOAT values)\n");
 }

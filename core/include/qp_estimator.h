@@ -56,6 +56,17 @@ typedef struct {
 #define QP_EST_REJECTED 0x0080      /**< some input rejected this step (NaN, implausible, stale) */
 #define QP_EST_DEGRADED 0x0100      /**< any of the above */
 
+/** Flight regime of a step, from the filtered airspeed and climb rate. */
+typedef enum {
+    QP_REGIME_HOVER = 0,         /**< below hover_speed_m_s, |climb| <= vertical_speed_m_s */
+    QP_REGIME_CLIMB = 1,         /**< below hover_speed_m_s, climbing faster than vertical_speed_m_s */
+    QP_REGIME_DESCENT = 2,       /**< below hover_speed_m_s, descending faster than vertical_speed_m_s */
+    QP_REGIME_FORWARD = 3        /**< at or above hover_speed_m_s */
+} qp_regime;
+
+/** Rate above which a low-speed step counts as a vertical climb or descent (regime only). */
+#define QP_EST_VERTICAL_SPEED_M_S QP_C(0.5)
+
 typedef struct {
     qp_real density_kg_m3, density_altitude_m, speed_used_m_s, rpm_used;
     qp_real power_pred_raw_w, power_pred_corr_w, power_meas_w, correction;
@@ -64,6 +75,9 @@ typedef struct {
     qp_real best_range_speed_m_s, range_m;
     uint32_t flags;
     uint32_t rejected_samples, outliers;
+    qp_regime regime;
+    bool hover_model;              /**< this step's prediction came from the BEMT hover branch */
+    uint32_t hover_evaluations;    /**< annulus evaluations spent this step (the step's work) */
 } qp_est_out;
 
 /** Persistent state (caller-owned; a reset mid-flight re-initialises from the voltage). */

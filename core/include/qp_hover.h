@@ -21,12 +21,13 @@ typedef struct {
     qp_real dg[QP_MAX_STATIONS];  /**< slope of each annulus residual at its last solution */
     qp_real dphi_dth[QP_MAX_STATIONS]; /**< sensitivity of phi to collective, from the last two solves */
     qp_real collective_rad;       /**< collective of the last solve */
+    qp_real climb_ratio;          /**< lambda_c of the last solve */
     uint8_t n;
     bool warm;
     uint32_t evaluations; /**< annulus residual evaluations of the last call */
     /* last trim, to start the next one from a secant step */
     bool trim_warm;
-    qp_real trim_collective_rad, trim_ct, trim_slope;
+    qp_real trim_collective_rad, trim_ct, trim_slope, trim_climb_ratio;
 } qp_hover_ws;
 
 /** Integrated results (dimensional and non-dimensional on rho pi R^2 (Omega R)^2). */

@@ -34,6 +34,7 @@ typedef struct {
     qp_real main_shaft_w, tail_shaft_w, shaft_w, electrical_w;
     qp_real main_thrust_n, tail_thrust_n, collective_rad;
     qp_status status;
+    uint32_t evaluations;  /**< hover annulus evaluations spent (main and tail rotor trims) */
 } qp_power;
 
 /**

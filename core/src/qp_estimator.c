@@ -206,6 +206,10 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
     spd = st->speed_f;
     climb = st->climb_f;
     o.speed_used_m_s = spd;
+    if (spd >= cfg->hover_speed_m_s) o.regime = QP_REGIME_FORWARD;
+    else if (climb > QP_EST_VERTICAL_SPEED_M_S) o.regime = QP_REGIME_CLIMB;
+    else if (climb < -QP_EST_VERTICAL_SPEED_M_S) o.regime = QP_REGIME_DESCENT;
+    else o.regime = QP_REGIME_HOVER;
     /* predicted electrical power: map plus the climb term through the drivetrain */
     qp_real eta = v->eff_gearbox * v->eff_motor * v->eff_esc, praw;
     bool hover_done = false;
@@ -219,12 +223,14 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
             qp_power pw;
             qp_status hs = qp_vehicle_power(v, cfg->main_rotor, NULL, cfg->tail_rotor, &op, cfg->mass_kg, QP_C(0.0),
                                             climb, &st->main_ws, &st->tail_ws, NULL, &pw, &dg);
+            o.hover_evaluations = pw.evaluations;
             if (!QP_IS_ERROR(hs)) {
                 praw = pw.electrical_w;
                 hover_done = true;
             }
         }
     }
+    o.hover_model = hover_done;
     if (!hover_done) {
         if (QP_IS_ERROR(qp_perf_map_power(cfg->map, spd, cfg->mass_kg, rho, rpm, &praw))) praw = cfg->map->power_w[0][0][0][0];
         /* climb in forward flight: the potential-energy rate through the drivetrain */

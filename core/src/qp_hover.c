@@ -220,6 +220,7 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
     qp_real lc = op->climb_speed_m_s / vt;
     bool warm = ws->warm && ws->n == rotor->n;
     qp_real dth = warm ? collective - ws->collective_rad : QP_C(0.0);
+    qp_real dlc = warm ? lc - ws->climb_ratio : QP_C(0.0);
     qp_status st = QP_OK;
     qp_real ct = QP_C(0.0), cp = QP_C(0.0), cpi = QP_C(0.0), cpo = QP_C(0.0), mroot = QP_C(0.0);
     uint32_t evals = 0;
@@ -245,7 +246,21 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         qp_real slope = warm ? ws->dg[i] : QP_C(0.0);
         /* Warm guess: the last phi moved by its remembered sensitivity to collective (the
          * collective is what a trim changes), so the Newton steps start close. */
-        qp_real guess = warm ? ws->phi[i] + ws->dphi_dth[i] * dth : QP_C(0.0);
+        qp_real guess = QP_C(0.0), dphi_lc = QP_C(0.0);
+        if (warm) {
+            if (dlc != QP_C(0.0)) {
+                /* A climb-rate change moves phi too; its share comes from linear blade element
+                 * momentum theory, dlambda/dlc = (1 - b / sqrt(b^2 + sigma a theta r / 8)) / 2
+                 * with b = sigma a / 16 - lc / 2, and dphi = dlambda cos^2(phi) / r. */
+                const qp_real a_lift = QP_C(5.7);
+                qp_real b = a.sigma * a_lift / QP_C(16.0) - QP_C(0.5) * lc;
+                qp_real disc = b * b + a.sigma * a_lift * qp_max(a.theta, QP_C(0.0)) * a.r / QP_C(8.0);
+                qp_real dl = disc > QP_C(0.0) ? QP_C(0.5) * (QP_C(1.0) - b / qp_sqrt(disc)) : QP_C(0.5);
+                qp_real c0 = qp_cos(ws->phi[i]);
+                dphi_lc = dl * dlc * c0 * c0 / a.r;
+            }
+            guess = ws->phi[i] + ws->dphi_dth[i] * dth + dphi_lc;
+        }
         bool start = warm;
         if (!warm) {
             /* Cold guess: the closed-form inflow of linear blade element momentum theory
@@ -268,7 +283,7 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
          * than one for one); updated only when the collective moved enough to measure it. */
         next.dphi_dth[i] = warm ? ws->dphi_dth[i] : QP_C(0.0);
         if (warm && qp_fabs(dth) > QP_C(1e-5))
-            next.dphi_dth[i] = qp_clamp((phi - ws->phi[i]) / dth, QP_C(0.0), QP_C(1.0));
+            next.dphi_dth[i] = qp_clamp((phi - ws->phi[i] - dphi_lc) / dth, QP_C(0.0), QP_C(1.0));
         evals += n;
         if (QP_IS_ERROR(s)) return s;
         st |= s;
@@ -326,12 +341,14 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
     }
     next.n = rotor->n;
     next.collective_rad = collective;
+    next.climb_ratio = lc;
     next.warm = true;
     next.evaluations = evals;
     next.trim_warm = ws->trim_warm;
     next.trim_collective_rad = ws->trim_collective_rad;
     next.trim_ct = ws->trim_ct;
     next.trim_slope = ws->trim_slope;
+    next.trim_climb_ratio = ws->trim_climb_ratio;
     *ws = next;
     *out = o;
     return st;
@@ -412,6 +429,11 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     if (ws->trim_warm && ws->n == rotor->n && ws->trim_slope > QP_C(0.0) && qp_finite(ws->trim_slope)) {
         /* secant step from the previous trim (flight code retrims at nearby conditions) */
         qp_real step = (t.ct_target - ws->trim_ct) / ws->trim_slope;
+        /* a climb-rate change needs collective too: 1.5 dlambda at 0.75 R, with dlambda/dlc =
+         * 1/2 + (lc/4) / sqrt(lc^2/4 + CT/2) from momentum theory */
+        qp_real lc = op->climb_speed_m_s / vt, dlc = lc - ws->trim_climb_ratio;
+        qp_real ctp = qp_max(t.ct_target, QP_C(0.0));
+        step += QP_C(1.5) * dlc * (QP_C(0.5) + QP_C(0.25) * lc / qp_sqrt(QP_C(0.25) * lc * lc + QP_C(0.5) * ctp + QP_C(1e-12)));
         step = qp_clamp(step, QP_C(-2.0) * QP_DEG, QP_C(2.0) * QP_DEG);
         x = qp_clamp(ws->trim_collective_rad + step, th_min, th_max);
         slope = ws->trim_slope;
@@ -562,6 +584,7 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
         ws->trim_collective_rad = x;
         ws->trim_ct = out->ct;
         ws->trim_slope = slope;
+        ws->trim_climb_ratio = op->climb_speed_m_s / vt;
     }
     return s | warn;
 }

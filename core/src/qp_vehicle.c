@@ -121,6 +121,7 @@ qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *mr, const qp
         p.main_shaft_w = h.power_w;
         p.main_thrust_n = h.thrust_n;
         p.collective_rad = h.collective_rad;
+        p.evaluations = h.evaluations;
     } else {
         /* level flight: weight and fuselage drag; the download factor is a hover effect */
         qp_real drag = QP_C(0.5) * opt->air.density_kg_m3 * speed * speed * v->flat_plate_m2;
@@ -144,6 +145,7 @@ qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *mr, const qp
     qp_status ts = qp_hover_trim(tr, &hop, qp_max(p.tail_thrust_n, QP_C(0.01)), tws, &th, NULL, d);
     if (QP_IS_ERROR(ts)) return ts;
     p.tail_shaft_w = th.power_w;
+    p.evaluations += th.evaluations;
     p.shaft_w = p.main_shaft_w + p.tail_shaft_w;
     p.electrical_w = p.shaft_w / (v->eff_gearbox * v->eff_motor * v->eff_esc) + v->avionics_w;
     p.status = st | (ts & QP_WARN_STALL);

@@ -1,8 +1,19 @@
-/* Host port of qp_hal_ops: a byte stream in memory as telemetry in, a deterministic clock. */
+/* Host port of qp_hal_ops: a deterministic clock, a byte stream in memory as telemetry in, and
+ * optionally the direct sensors of a replayed log row (qoptr replay). */
 #ifndef QP_HOST_HAL_H
 #define QP_HOST_HAL_H
 
 #include "qp_hal.h"
+
+/** One sensor reading of a replayed log row (have = false: the field was empty). */
+typedef struct {
+    bool have;
+    float v;
+} qp_host_value;
+
+typedef struct {
+    qp_host_value pressure_pa, oat_k, rpm, airspeed_m_s, groundspeed_m_s, climb_m_s, volts, amps;
+} qp_host_sensors;
 
 typedef struct {
     const uint8_t *in;
@@ -10,6 +21,7 @@ typedef struct {
     uint8_t *out;
     size_t out_len, out_cap;
     uint32_t now_ms;              /* advanced by the caller */
+    const qp_host_sensors *sensors; /* direct sensors of a replayed log row (NULL: none) */
 } qp_host_hal;
 
 /* Fill ops for a host HAL context. */

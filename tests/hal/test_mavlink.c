@@ -141,7 +141,18 @@ static void test_round_trip_and_truncation(void)
     feed(&p, f, n, &m, &c);
     CHECK(qp_mav_decode(&m, &in) && fabs(in.voltage_v - 48.0) < 1e-4 && fabs(in.current_a - 16.5) < 1e-4 &&
           fabs(in.consumed_ah - 2.5) < 1e-6);
-    CHECK(p.stats.ok == 3);
+    /* an autopilot's HEARTBEAT: system id, type, autopilot and the armed flag */
+    uint8_t hp[9] = {0};
+    hp[4] = 4;    /* MAV_TYPE_HELICOPTER */
+    hp[5] = 3;    /* MAV_AUTOPILOT_ARDUPILOTMEGA */
+    hp[6] = 0x81; /* armed, custom mode enabled */
+    hp[7] = 4;    /* MAV_STATE_ACTIVE */
+    hp[8] = 3;
+    n = qp_mav_encode(f, 3, 9, 1, QP_MAV_HEARTBEAT, hp, 9);
+    feed(&p, f, n, &m, &c);
+    CHECK(qp_mav_decode(&m, &in) && in.have_heartbeat && in.hb_sysid == 9 && in.hb_type == 4 && in.hb_autopilot == 3 &&
+          (in.hb_base_mode & QP_MAV_MODE_FLAG_SAFETY_ARMED) && in.hb_system_status == 4);
+    CHECK(p.stats.ok == 4);
 }
 
 static void test_malformed_and_garbage(void)
