@@ -103,7 +103,9 @@ static void log_text(void *ctx, const char *t)
     qp_board_semihost_write(t);
 }
 
-static const qp_hal_ops ops = {now_ms, cycles, tel_in, tel_out, NULL, NULL, NULL, NULL, NULL, log_text, NULL};
+/* Sensors come over MAVLink on this board: the direct-sensor slots stay NULL. */
+static const qp_hal_ops ops = {
+    .now_ms = now_ms, .cycles = cycles, .telemetry_in = tel_in, .telemetry_out = tel_out, .log = log_text, .ctx = NULL};
 
 const qp_hal_ops *qp_board_hal(void) { return &ops; }
 
