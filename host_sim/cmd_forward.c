@@ -57,7 +57,9 @@ static void print_json(const qp_forward_op *op, const qp_forward_result *r, qp_s
     json_num(stdout, "lag_mean_deg", r->lag_mean_rad / D2R, true);
     json_num(stdout, "ms_weight_type1", r->ms_weight_type1, true);
     json_num(stdout, "revolutions", r->revolutions, true);
-    json_num(stdout, "trim_iterations", trim_it, false);
+    json_num(stdout, "trim_iterations", trim_it, true);
+    json_num(stdout, "trim_solves", r->trim_solves, true);
+    json_num(stdout, "trim_revolutions", r->trim_revolutions, false);
     printf("}\n");
 }
 
@@ -161,7 +163,7 @@ int cmd_forward(int argc, char **argv)
             fprintf(stderr, "qoptr: forward: %s%s%s\n", qp_status_str(st), d.field ? ": " : "", d.field ? d.field : "");
             return CLI_USAGE;
         }
-        if (json) print_json(&op, &r, st, 0);
+        if (json) print_json(&op, &r, st, r.trim_iterations);
         else {
             printf("%s at %.2f m/s (mu %.4f), %s inflow, %s: status %s\n", rf.name, speed, (double)r.mu,
                    forward_inflow_name(op.inflow), hd.kind == QP_HUB_ARTICULATED ? "articulated" : hd.kind == QP_HUB_TEETER_SOFT ? "teeter soft" : "teeter stiff",

@@ -6,15 +6,6 @@
 
 #ifndef QP_MAX_AZIMUTH
 #define QP_MAX_AZIMUTH 144 /**< azimuth steps per revolution, upper bound */
-/**
- * Mangler-Squire induced inflow at (r, psi) for a mix w1 of type I and 1 - w1 of type III, with
- * even harmonics up to n = 12 (1 % accuracy to r = 0.95). v = sqrt(mu^2 + mu_z^2); disk angle of
- * attack positive when the free stream passes down through the disk.
- * @return QP_OK, QP_ERR_NULL, QP_ERR_NONFINITE, QP_ERR_RANGE.
- */
-QP_MUST_CHECK qp_status qp_mangler_squire_inflow(qp_real ct, qp_real v, qp_real disk_aoa_rad, qp_real w1, qp_real r,
-                                                 qp_real psi, qp_real *lambda_i);
-
 #endif
 
 typedef enum {
@@ -74,6 +65,13 @@ typedef struct {
     uint16_t revolutions;       /**< revolutions integrated in the last call */
     qp_real beta_hist[QP_MAX_AZIMUTH];
     qp_real root_moment_hist[QP_MAX_AZIMUTH];
+    /* Jacobian of the periodic-state residuals from the last solve (finite differences, then
+     * Broyden updates), reused by the next warm solve: a trim's nearby solves then take a
+     * couple of revolutions instead of n_state + 2 per Newton step */
+    qp_real jac[7][7];
+    uint8_t jac_n;              /**< its size (0: none) */
+    qp_real trim_jac[3][3];     /**< the last trim's control Jacobian, for the next trim */
+    uint8_t trim_jac_mode;      /**< 1 + the trim mode it belongs to (0: none) */
 } qp_forward_ws;
 
 typedef struct {
@@ -85,8 +83,11 @@ typedef struct {
     qp_real ct_tpp, ch_tpp;      /**< thrust and H force in the tip-path-plane frame */
     qp_real lag_mean_rad;
     qp_real ms_weight_type1;     /**< Mangler-Squire fitted type I weight (else 0) */
-    uint16_t revolutions;
+    uint16_t revolutions;        /**< revolutions integrated by this solve (the last one of a trim) */
     uint16_t inflow_iterations;
+    uint16_t trim_iterations;    /**< qp_forward_trim: Newton iterations (0 for a plain solve) */
+    uint16_t trim_solves;        /**< qp_forward_trim: periodic solves, Jacobian columns included */
+    uint32_t trim_revolutions;   /**< qp_forward_trim: revolutions integrated in all */
 } qp_forward_result;
 
 /** Blade structure precomputed at init. */
@@ -118,12 +119,18 @@ QP_MUST_CHECK qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hu
 typedef enum {
     QP_TRIM_PRESCRIBED = 0,  /**< controls as given */
     QP_TRIM_THRUST = 1,      /**< collective for a thrust, shaft angle from alpha_TPP and flapping */
-    QP_TRIM_WINDTUNNEL = 2   /**< collective and cyclics for a thrust and zero 1/rev flapping */
+    QP_TRIM_WINDTUNNEL = 2,  /**< collective and cyclics for a thrust and zero 1/rev flapping */
+    QP_TRIM_COLLECTIVE = 3   /**< collective for a thrust at the given shaft angle and cyclics (tail rotor) */
 } qp_trim_mode;
 
 /**
- * Trim. QP_TRIM_THRUST: op->shaft_angle_rad is replaced by alpha_tpp_rad - beta_1c (iterated).
- * Newton with a finite-difference Jacobian, steps bounded to 3 deg, at most 20 iterations.
+ * Trim. QP_TRIM_THRUST: op->shaft_angle_rad is replaced by alpha_tpp_rad - beta_1c (iterated);
+ * QP_TRIM_COLLECTIVE: collective only, shaft and cyclics as given (alpha_tpp_rad unused).
+ * Newton with a finite-difference Jacobian, then Broyden updates (a fresh finite-difference one
+ * whenever an iteration fails to halve the residual); the Jacobian is kept in the workspace for
+ * the next trim. Steps bounded to 3 deg; where thrust does not rise with collective (blade stall)
+ * the collective steps down 3 deg instead. At most 20 iterations; the counts are in
+ * out->trim_iterations, trim_solves, trim_revolutions.
  * @return as qp_forward_solve, plus QP_WARN_NOT_CONVERGED with the best state on failure.
  *         The trimmed controls are written back to *op.
  */

@@ -628,7 +628,7 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             update_tip_loss(&c, ws);
         }
     }
-    bool have_eval = false;
+    bool have_eval = false, fresh = false;
     for (it = 0; it < SHOOT_MAX + 4 && !done; it++) {
         if (!have_eval) {
             s = eval_rev(&c, z, z[ns], lag, have_dct ? dct : NULL, x1, &gm, &w1);
@@ -661,7 +661,12 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
         if (it == SHOOT_MAX + 3) break;
         update_tip_loss(&c, ws);
         qp_real Jfull[MAX_STATE + 1][MAX_STATE + 1];
-        for (unsigned j = 0; j < nz; j++) {
+        bool reuse = ws->jac_n == nz && !fresh;
+        if (reuse) {
+            for (unsigned m = 0; m < nz; m++)
+                for (unsigned j = 0; j < nz; j++) Jfull[m][j] = ws->jac[m][j];
+        }
+        for (unsigned j = 0; j < nz && !reuse; j++) {
             qp_real zp[MAX_STATE + 1], xp[MAX_STATE], gp;
             for (unsigned m = 0; m < nz; m++) zp[m] = z[m];
             qp_real h = j < ns ? QP_C(1e-3) * qp_max(QP_C(1.0), qp_fabs(z[j])) : QP_C(1e-3) * qp_max(QP_C(0.01), qp_fabs(z[j]));
@@ -676,9 +681,17 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             for (unsigned m = 0; m < ns; m++) Jfull[m][j] = ((xp[m] - zp[m]) - g[m]) / h;
             Jfull[ns][j] = (gp - g[ns]) / h;
         }
+        for (unsigned m = 0; m < nz; m++)
+            for (unsigned j = 0; j < nz; j++) ws->jac[m][j] = Jfull[m][j];
+        ws->jac_n = (uint8_t)nz;
         qp_real bvec[MAX_STATE + 1];
         for (unsigned m = 0; m < nz; m++) bvec[m] = -g[m];
         if (!solve_dense(nz, Jfull, bvec)) {
+            if (reuse) { /* the kept Jacobian went singular: compute a fresh one */
+                fresh = true;
+                ws->jac_n = 0;
+                continue;
+            }
             warn |= QP_WARN_NOT_CONVERGED;
             break;
         }
@@ -697,7 +710,38 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             qp_real gt = QP_C(0.0);
             for (unsigned j = 0; j < ns; j++) gt = qp_max(gt, qp_fabs(x1[j] - zt[j]));
             gt += QP_C(10.0) * qp_fabs(gm);
-            if (qp_finite(gt) && (gt < gnorm || ls == 3)) break;
+            if (qp_finite(gt) && gt < gnorm) break;
+            if (reuse) break; /* a kept Jacobian that does not reduce the residual: refresh it */
+            if (ls == 3) break;
+        }
+        {
+            qp_real gt = QP_C(0.0), gn[MAX_STATE + 1], dz[MAX_STATE + 1], dzz = QP_C(0.0);
+            for (unsigned j = 0; j < ns; j++) {
+                gn[j] = x1[j] - zt[j];
+                gt = qp_max(gt, qp_fabs(gn[j]));
+            }
+            gn[ns] = gm;
+            gt += QP_C(10.0) * qp_fabs(gm);
+            fresh = reuse && !(qp_finite(gt) && gt < gnorm);
+            /* Broyden's update of the kept Jacobian with the step just taken */
+            for (unsigned j = 0; j < nz; j++) {
+                dz[j] = zt[j] - z[j];
+                dzz += dz[j] * dz[j];
+            }
+            if (!fresh && dzz > QP_C(0.0) && qp_finite(gt)) {
+                for (unsigned m = 0; m < nz; m++) {
+                    qp_real jd = QP_C(0.0);
+                    for (unsigned j = 0; j < nz; j++) jd += ws->jac[m][j] * dz[j];
+                    qp_real u = (gn[m] - g[m] - jd) / dzz;
+                    for (unsigned j = 0; j < nz; j++) ws->jac[m][j] += u * dz[j];
+                }
+            }
+            if (fresh) {
+                /* keep z; the next iteration evaluates there again with a fresh Jacobian */
+                ws->jac_n = 0;
+                have_eval = false;
+                continue;
+            }
         }
         for (unsigned j = 0; j < nz; j++) z[j] = zt[j];
         have_eval = true;
@@ -772,7 +816,8 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
 {
     if (rotor == NULL || hub == NULL || op == NULL || ws == NULL || out == NULL) return QP_ERR_NULL;
     if (mode == QP_TRIM_PRESCRIBED) return qp_forward_solve(rotor, hub, op, ws, out, diag);
-    if (mode != QP_TRIM_THRUST && mode != QP_TRIM_WINDTUNNEL) return fail(diag, "trim_mode", QP_ERR_RANGE);
+    if (mode != QP_TRIM_THRUST && mode != QP_TRIM_WINDTUNNEL && mode != QP_TRIM_COLLECTIVE)
+        return fail(diag, "trim_mode", QP_ERR_RANGE);
     if (!qp_finite(thrust_n)) return fail(diag, "thrust_n", QP_ERR_NONFINITE);
     if (thrust_n <= QP_C(0.0) || thrust_n > QP_C(1e7)) return fail(diag, "thrust_n", QP_ERR_RANGE);
     if (!qp_finite(alpha_tpp_rad)) return fail(diag, "alpha_tpp_rad", QP_ERR_NONFINITE);
@@ -783,8 +828,9 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
     qp_real vt = o.rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m;
     qp_real ct_t = thrust_n / (o.air.density_kg_m3 * QP_PI * rotor->radius_m * rotor->radius_m * vt * vt);
     /* unknowns and residuals: thrust trim (collective, shaft angle) -> (CT - target,
-     * shaft + beta_1c - alpha_TPP); wind tunnel (collective, cyclics) -> (CT - target, beta_1c, beta_1s) */
-    unsigned nu = mode == QP_TRIM_THRUST ? 2u : 3u;
+     * shaft + beta_1c - alpha_TPP); wind tunnel (collective, cyclics) -> (CT - target, beta_1c, beta_1s);
+     * collective only (a tail rotor: shaft fixed, no cyclic) -> CT - target */
+    unsigned nu = mode == QP_TRIM_THRUST ? 2u : mode == QP_TRIM_COLLECTIVE ? 1u : 3u;
     qp_real *u[3] = {&o.collective_rad, mode == QP_TRIM_THRUST ? &o.shaft_angle_rad : &o.cyclic_1c_rad,
                      &o.cyclic_1s_rad};
     size_t off[3];
@@ -793,13 +839,27 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
     qp_forward_result r;
     qp_status best_st = QP_OK;
     const qp_real tol_ct = QP_C(2e-4) * ct_t, tol_b = QP_C(2e-4);
-    for (unsigned it = 0; it < 20; it++) {
+    /* Jacobian kept across iterations: finite differences once, then Broyden updates; a fresh
+     * finite-difference Jacobian whenever an iteration fails to halve the (scaled) residual */
+    qp_real J[MAX_STATE + 1][MAX_STATE + 1], res_prev[3] = {0}, u_prev[3] = {0}, nrm_prev = QP_HUGE;
+    bool have_j = ws->warm && ws->trim_jac_mode == (uint8_t)(1u + (unsigned)mode);
+    if (have_j) /* a retrim starts from the previous trim's Jacobian (Broyden-updated below) */
+        for (unsigned m = 0; m < nu; m++)
+            for (unsigned j = 0; j < nu; j++) J[m][j] = ws->trim_jac[m][j];
+    bool first = true;
+    unsigned n_solves = 0, it;
+    uint32_t n_revs = 0;
+    for (it = 0; it < 20; it++) {
         s = qp_forward_solve(rotor, hub, &o, ws, &r, diag);
         if (QP_IS_ERROR(s)) return s;
+        n_solves++;
+        n_revs += r.revolutions;
         best_st = s;
         qp_real res[3];
         res[0] = r.ct - ct_t;
-        if (mode == QP_TRIM_THRUST) {
+        if (mode == QP_TRIM_COLLECTIVE) {
+            res[1] = res[2] = QP_C(0.0);
+        } else if (mode == QP_TRIM_THRUST) {
             res[1] = o.shaft_angle_rad + r.beta_1c_rad - alpha_tpp_rad;
             res[2] = QP_C(0.0);
         } else {
@@ -808,36 +868,91 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
         }
         bool ok = qp_fabs(res[0]) < tol_ct && qp_fabs(res[1]) < tol_b && qp_fabs(res[2]) < tol_b;
         if (ok) {
+            r.trim_iterations = (uint16_t)it;
+            r.trim_solves = (uint16_t)n_solves;
+            r.trim_revolutions = n_revs;
             *op = o;
             *out = r;
             return s;
         }
-        /* finite-difference Jacobian of the residuals in the controls (warm-started solves) */
-        qp_real J[MAX_STATE + 1][MAX_STATE + 1];
-        for (unsigned j = 0; j < nu; j++) {
-            qp_forward_op p = o;
-            qp_real h = QP_C(0.2) * QP_DEG;
-            *(qp_real *)((char *)&p + off[j]) += h;
-            qp_forward_ws w2 = *ws;
-            qp_forward_result rp;
-            s = qp_forward_solve(rotor, hub, &p, &w2, &rp, diag);
-            if (QP_IS_ERROR(s)) return s;
-            qp_real rr[3];
-            rr[0] = rp.ct - ct_t;
-            if (mode == QP_TRIM_THRUST) {
-                rr[1] = p.shaft_angle_rad + rp.beta_1c_rad - alpha_tpp_rad;
-                rr[2] = QP_C(0.0);
-            } else {
-                rr[1] = rp.beta_1c_rad;
-                rr[2] = rp.beta_1s_rad;
+        qp_real nrm = qp_fabs(res[0]) / tol_ct + qp_fabs(res[1]) / tol_b + qp_fabs(res[2]) / tol_b;
+        if (have_j && !first) {
+            qp_real du[3], duu = QP_C(0.0);
+            for (unsigned j = 0; j < nu; j++) {
+                du[j] = *u[j] - u_prev[j];
+                duu += du[j] * du[j];
             }
-            for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
+            if (duu > QP_C(0.0)) {
+                for (unsigned m = 0; m < nu; m++) {
+                    qp_real jd = QP_C(0.0);
+                    for (unsigned j = 0; j < nu; j++) jd += J[m][j] * du[j];
+                    qp_real w = (res[m] - res_prev[m] - jd) / duu;
+                    for (unsigned j = 0; j < nu; j++) J[m][j] += w * du[j];
+                }
+            }
+            if (!(nrm < QP_C(0.5) * nrm_prev) || !qp_finite(nrm)) have_j = false;
         }
-        qp_real dx[3] = {-res[0], -res[1], -res[2]};
-        if (!solve_dense(nu, J, dx)) break;
+        /* finite-difference Jacobian of the residuals in the controls (warm-started solves); a
+         * Broyden-updated one that says thrust falls with collective is recomputed first */
+        for (unsigned pass = 0; pass < 2; pass++) {
+            bool fd = !have_j;
+            for (unsigned j = 0; j < nu && !have_j; j++) {
+                qp_forward_op p = o;
+                qp_real h = QP_C(0.2) * QP_DEG;
+                *(qp_real *)((char *)&p + off[j]) += h;
+                qp_forward_ws w2 = *ws;
+                qp_forward_result rp;
+                s = qp_forward_solve(rotor, hub, &p, &w2, &rp, diag);
+                if (QP_IS_ERROR(s)) return s;
+                n_solves++;
+                n_revs += rp.revolutions;
+                qp_real rr[3];
+                rr[0] = rp.ct - ct_t;
+                if (mode == QP_TRIM_COLLECTIVE) {
+                    rr[1] = rr[2] = QP_C(0.0);
+                } else if (mode == QP_TRIM_THRUST) {
+                    rr[1] = p.shaft_angle_rad + rp.beta_1c_rad - alpha_tpp_rad;
+                    rr[2] = QP_C(0.0);
+                } else {
+                    rr[1] = rp.beta_1c_rad;
+                    rr[2] = rp.beta_1s_rad;
+                }
+                for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
+                if (j == nu - 1) have_j = true;
+            }
+            if (fd || J[0][0] > QP_C(0.0)) break;
+            have_j = false;
+        }
+        qp_real dx[3] = {-res[0], -res[1], -res[2]}, A[MAX_STATE + 1][MAX_STATE + 1];
+        for (unsigned m = 0; m < nu; m++)
+            for (unsigned j = 0; j < nu; j++) A[m][j] = J[m][j];
+        for (unsigned j = 0; j < nu; j++) {
+            u_prev[j] = *u[j];
+            res_prev[j] = res[j];
+        }
+        nrm_prev = nrm;
+        first = false;
+        for (unsigned m = 0; m < nu; m++)
+            for (unsigned j = 0; j < nu; j++) ws->trim_jac[m][j] = J[m][j];
+        ws->trim_jac_mode = (uint8_t)(1u + (unsigned)mode);
+        if (!(J[0][0] > QP_C(0.0))) {
+            /* thrust does not rise with collective: past blade stall. Newton would climb further
+             * up the stalled branch; step the collective down instead and start afresh. */
+            o.collective_rad -= QP_C(3.0) * QP_DEG;
+            have_j = false;
+            ws->trim_jac_mode = 0;
+            continue;
+        }
+        if (!solve_dense(nu, A, dx)) {
+            ws->trim_jac_mode = 0;
+            break;
+        }
         for (unsigned j = 0; j < nu; j++) *u[j] += qp_clamp(dx[j], QP_C(-3.0) * QP_DEG, QP_C(3.0) * QP_DEG);
         if (qp_fabs(o.collective_rad) > QP_C(0.7) || qp_fabs(o.shaft_angle_rad) > QP_C(0.7)) break;
     }
+    r.trim_iterations = (uint16_t)it;
+    r.trim_solves = (uint16_t)n_solves;
+    r.trim_revolutions = n_revs;
     *op = o;
     *out = r;
     return best_st | QP_WARN_NOT_CONVERGED;

@@ -200,7 +200,13 @@ static void bench_forward(int n_psi, int n_r)
         bench_target_forward_trim(&o, &ws);
     }
     t1 = now_s();
-    printf("  forward trim %2d x %2d, cold:   %8.3f ms per call\n", n_psi, n_r, (t1 - t0) / m * 1e3);
+    qp_forward_result fr;
+    qp_diag fd;
+    qp_forward_op oc = op;
+    if (qp_forward_ws_reset(&ws) != QP_OK || qp_forward_trim(&ch_rot, &ch_hub, &oc, QP_TRIM_THRUST, 354.0f, 0.03f, &ws, &fr, &fd) < 0)
+        return;
+    printf("  forward trim %2d x %2d, cold:   %8.3f ms per call (%u iterations, %u solves, %u revolutions)\n", n_psi, n_r,
+           (t1 - t0) / m * 1e3, (unsigned)fr.trim_iterations, (unsigned)fr.trim_solves, (unsigned)fr.trim_revolutions);
     /* flight-code pattern: retrim as the speed changes by 0.5 m/s, from the previous state */
     qp_forward_op o = op;
     m = 40;
@@ -210,7 +216,11 @@ static void bench_forward(int n_psi, int n_r)
         bench_target_forward_trim(&o, &ws);
     }
     t1 = now_s();
-    printf("  forward trim %2d x %2d, warm:   %8.3f ms per call\n", n_psi, n_r, (t1 - t0) / m * 1e3);
+    o.speed_m_s = 20.5f;
+    if (qp_forward_trim(&ch_rot, &ch_hub, &o, QP_TRIM_THRUST, 354.0f, 0.03f, &ws, &fr, &fd) < 0) return;
+    printf("  forward trim %2d x %2d, warm:   %8.3f ms per call (20.5 m/s after 20: %u iterations, %u solves, %u revolutions)\n",
+           n_psi, n_r, (t1 - t0) / m * 1e3, (unsigned)fr.trim_iterations, (unsigned)fr.trim_solves,
+           (unsigned)fr.trim_revolutions);
     printf("  forward workspace %zu B, hub %zu B\n", sizeof(qp_forward_ws), sizeof(qp_hub));
 }
 

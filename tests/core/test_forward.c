@@ -109,6 +109,40 @@ static const qp_airfoil_table *sine_table(void)
     return &s_tab;
 }
 
+/* The classical linear flap equation of a centrally hinged blade in uniform inflow (the closed
+ * forms' own model, Lock number g, collective th, inflow lam, advance ratio mu),
+ *   beta'' + g/2 (1/4 + mu s/3) beta' + [1 + g/2 mu c (1/3 + mu s/2)] beta
+ *     = g/2 [th (1/4 + 2 mu s/3 + mu^2 s^2/2) - lam (1/3 + mu s/2)],  s = sin psi, c = cos psi,
+ * integrated to its periodic state by RK4 (3600 steps per revolution, 30 revolutions) and
+ * Fourier-analysed: its exact first harmonics, without the closed forms' harmonic truncation. */
+static void classical_flap_exact(double g, double th, double lam, double mu, double *b0, double *b1c, double *b1s)
+{
+    const int n = 3600;
+    const double h = 2 * PI / n;
+    double y[2] = {g / 8 * th, 0}, psi = 0, a0 = 0, ac = 0, as = 0;
+    for (int rev = 0; rev < 30; rev++) {
+        a0 = ac = as = 0;
+        for (int i = 0; i < n; i++, psi += h) {
+            a0 += y[0];
+            ac += y[0] * cos(psi);
+            as += y[0] * sin(psi);
+            double k[4][2], yt[2];
+            for (int stage = 0; stage < 4; stage++) {
+                double dp = stage == 0 ? 0 : stage == 3 ? h : h / 2;
+                for (int j = 0; j < 2; j++) yt[j] = y[j] + (stage == 0 ? 0 : dp * k[stage - 1][j]);
+                double sp = sin(psi + dp), cp = cos(psi + dp);
+                double rhs = g / 2 * (th * (0.25 + 2 * mu * sp / 3 + mu * mu * sp * sp / 2) - lam * (1.0 / 3 + mu * sp / 2));
+                k[stage][0] = yt[1];
+                k[stage][1] = rhs - g / 2 * (0.25 + mu * sp / 3) * yt[1] - (1 + g / 2 * mu * cp * (1.0 / 3 + mu * sp / 2)) * yt[0];
+            }
+            for (int j = 0; j < 2; j++) y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
+        }
+    }
+    *b0 = a0 / n;
+    *b1c = 2 * ac / n;
+    *b1s = 2 * as / n;
+}
+
 /* Rigid articulated blade, no hinge offset, uniform inflow, no losses: flapping against the
  * closed forms (Leishman, psi = 0 aft): beta0 = gamma/8 [theta0 (1 + mu^2) - 4/3 lambda],
  * beta1c = (-8/3 mu theta0 + 2 mu lambda) / (1 - mu^2/2), beta1s = -4/3 mu beta0 / (1 + mu^2/2). */
@@ -164,10 +198,19 @@ static void test_classical_flapping(void)
                r.beta_1c_rad / D2R, b1c / D2R, r.beta_1s_rad / D2R, b1s / D2R);
         CHECK_REL(r.coning_rad, b0, 0.02);
         CHECK_REL(r.beta_1c_rad, b1c, 0.02);
-        /* The closed form drops second-harmonic flapping and reverse-flow terms, which grow with
-         * mu: measured 0.7 % at mu 0.1, 2.0 % at 0.2, 3.8 % at 0.3 (and 0.2/1.4/3.2 % at 2 deg
-         * collective, so not an angle effect). Tolerance 2 % to mu 0.2, 4 % at 0.3. */
+        /* The closed form truncates the harmonic balance at the first harmonic: against the exact
+         * periodic solution of its own linear equation its beta_1s is 0.4 / 1.5 / 3.2 % low at
+         * mu 0.1 / 0.2 / 0.3. Against the closed form: 2 % to mu 0.2, 4 % at 0.3; against the
+         * exact linear solution: 1 % at every mu (what remains is the solver's exact trigonometry
+         * and hinge-frame terms, and the AB2 step). */
         CHECK_REL(r.beta_1s_rad, b1s, k < 3 ? 0.021 : 0.04);
+        double e0, e1c, e1s;
+        classical_flap_exact(gamma, th, lam, m, &e0, &e1c, &e1s);
+        printf("         exact linear solution: beta0 %.4f beta1c %.4f beta1s %.4f deg (closed-form beta1s off by %.1f %%)\n",
+               e0 / D2R, e1c / D2R, e1s / D2R, 100 * (b1s / e1s - 1));
+        CHECK_REL(r.coning_rad, e0, 0.01);
+        CHECK_REL(r.beta_1c_rad, e1c, 0.01);
+        CHECK_REL(r.beta_1s_rad, e1s, 0.01);
         worst = fmax(worst, fabs(r.beta_1c_rad / b1c - 1));
     }
     (void)worst;
@@ -244,6 +287,58 @@ static void test_zero_lag_damping(void)
     CHECK(isfinite(r.lag_mean_rad) && fabs(r.lag_mean_rad) < 0.5);
 }
 
+/* Propulsive trim of the 700 rotor (teetering soft in-plane) at 12 m/s from a poor start on the
+ * stalled side (12 deg collective): converges at every azimuth resolution to nearly the same power
+ * (the stall guard steps the collective down where Newton would climb the stalled branch), and a
+ * retrim at a nearby speed reuses the kept Jacobians: fewer solves, the same answer as cold. */
+static void test_trim_robust_and_warm(void)
+{
+    rotor_file rf = load("host_sim/rotors/baseline_700.ini");
+    qp_rotor rot;
+    qp_hub hub;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    double drag = 0.5 * rf.op.air.density_kg_m3 * 144.0 * 0.04, w = 82.42;
+    qp_real t = (qp_real)sqrt(w * w + drag * drag), a = (qp_real)atan2(drag, w);
+    const int naz[] = {24, 32, 36, 40, 48};
+    double p_lo = 1e9, p_hi = 0;
+    for (size_t k = 0; k < sizeof naz / sizeof naz[0]; k++) {
+        qp_forward_op op = op_from(&rf);
+        op.n_azimuth = (uint8_t)naz[k];
+        op.speed_m_s = 12.0f;
+        op.collective_rad = (qp_real)(12 * D2R);
+        qp_forward_ws ws;
+        CHECK(qp_forward_ws_reset(&ws) == QP_OK);
+        qp_forward_result r;
+        qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, t, a, &ws, &r, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        CHECK_REL(r.thrust_n, t, 1e-3);
+        p_lo = fmin(p_lo, r.power_w);
+        p_hi = fmax(p_hi, r.power_w);
+    }
+    printf("  700 rotor at 12 m/s from 12 deg: %.1f .. %.1f W over 24..48 azimuth steps\n", p_lo, p_hi);
+    CHECK(p_hi / p_lo - 1 < 0.02);
+    qp_forward_op op = op_from(&rf);
+    op.speed_m_s = 12.0f;
+    qp_forward_ws ws, cold;
+    qp_forward_result r, c;
+    CHECK(qp_forward_ws_reset(&ws) == QP_OK);
+    CHECK(!QP_IS_ERROR(qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, t, a, &ws, &r, &d)));
+    unsigned cold_solves = r.trim_solves;
+    op.speed_m_s = 12.5f;
+    qp_forward_op oc = op;
+    CHECK(!QP_IS_ERROR(qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, t, a, &ws, &r, &d)));
+    CHECK(qp_forward_ws_reset(&cold) == QP_OK);
+    CHECK(!QP_IS_ERROR(qp_forward_trim(&rot, &hub, &oc, QP_TRIM_THRUST, t, a, &cold, &c, &d)));
+    printf("  retrim at 12.5 m/s: %u solves, %u revolutions (cold: %u solves, %u revolutions; first trim %u solves)\n",
+           (unsigned)r.trim_solves, (unsigned)r.trim_revolutions, (unsigned)c.trim_solves, (unsigned)c.trim_revolutions,
+           cold_solves);
+    CHECK(r.trim_revolutions < c.trim_revolutions);
+    CHECK_REL(r.power_w, c.power_w, 2e-3);
+    CHECK_NEAR(op.collective_rad, oc.collective_rad, 1e-3); /* rad */
+}
+
 static void test_forward_robustness(void)
 {
     rotor_file rf = load("host_sim/rotors/baseline_700.ini");
@@ -300,6 +395,7 @@ int main(void)
     QT_RUN(test_glauert_high_speed);
     QT_RUN(test_ch47_lateral_flapping);
     QT_RUN(test_zero_lag_damping);
+    QT_RUN(test_trim_robust_and_warm);
     QT_RUN(test_forward_robustness);
     return qt_done();
 }

@@ -69,6 +69,49 @@ static void test_baseline_reference(void)
     CHECK_REL(f.power_w, r.power_w, 1e-5);
 }
 
+/* Flight-code retrims: from the previous trim in the workspace, a nearby thrust, rotor speed or
+ * climb rate is trimmed in few rotor solves (the secant phase and the per-annulus predictor) and
+ * to the same answer as a cold trim. Counts, not times: deterministic. */
+static void test_warm_retrim(void)
+{
+    rotor_file rf = baseline();
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+    qp_hover_ws ws, cold;
+    qp_hover_result r, c;
+    CHECK(qp_hover_ws_reset(&ws) == QP_OK);
+    CHECK(qp_hover_trim(&rot, &rf.op, 82.42f, &ws, &r, NULL, &d) == QP_OK);
+    CHECK(r.trim_iterations <= 6);
+    struct { qp_real thrust_n, rpm, climb_m_s; } cases[] = {
+        {83.5f, 1500.0f, 0.0f}, {82.0f, 1500.0f, 0.0f}, {82.0f, 1510.0f, 0.0f}, {82.0f, 1510.0f, 0.4f},
+        {82.0f, 1510.0f, 2.0f}, {86.0f, 1490.0f, 2.0f}, {82.42f, 1500.0f, 0.0f}};
+    unsigned worst = 0, worst_solves = 0;
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        qp_hover_op op = rf.op;
+        op.rotor_speed_rpm = cases[k].rpm;
+        op.climb_speed_m_s = cases[k].climb_m_s;
+        CHECK(qp_hover_trim(&rot, &op, cases[k].thrust_n, &ws, &r, NULL, &d) == QP_OK);
+        CHECK(qp_hover_ws_reset(&cold) == QP_OK);
+        CHECK(qp_hover_trim(&rot, &op, cases[k].thrust_n, &cold, &c, NULL, &d) == QP_OK);
+        CHECK_REL(r.thrust_n, cases[k].thrust_n, 1e-4);
+        CHECK_REL(r.power_w, c.power_w, 2e-4);
+        CHECK_NEAR(r.collective_rad, c.collective_rad, 2e-5);
+        if (r.trim_iterations > worst_solves) worst_solves = r.trim_iterations;
+        if (r.evaluations > worst) worst = r.evaluations;
+        CHECK(r.evaluations < c.evaluations);
+    }
+    printf("  warm retrims: at most %u rotor solves, %u annulus evaluations (%u stations)\n", worst_solves, worst,
+           (unsigned)rot.n);
+#ifdef QP_REAL_DOUBLE
+    const unsigned max_solves = 5; /* tolerances near double precision: one or two more steps */
+#else
+    const unsigned max_solves = 3;
+#endif
+    CHECK(worst_solves <= max_solves);
+    CHECK(worst <= (max_solves + 1) * rot.n * 3u); /* about 2 per annulus and solve */
+}
+
 /* --- analytic cases on a linear-lift, constant-drag table made here ------------------------ */
 static float lin_cl[QP_TABLE_N_ALPHA], lin_cd[QP_TABLE_N_ALPHA], lin_cm[QP_TABLE_N_ALPHA];
 static const float lin_lre[1] = {13.8155106f}, lin_mach[1] = {0.0f};
@@ -386,6 +429,7 @@ int main(void)
 {
     QT_RUN(test_isa);
     QT_RUN(test_baseline_reference);
+    QT_RUN(test_warm_retrim);
     QT_RUN(test_ideal_twist);
     QT_RUN(test_profile_power_rectangular);
     QT_RUN(test_optimum_rotor);
