@@ -85,7 +85,8 @@ static void step(qp_app *a, uint32_t now)
     if (a->schedule) {
         qp_real sched = a->governor.safe_rpm;
         bool valid = !(a->out.flags & QP_EST_NO_AIRDATA) &&
-                     !QP_IS_ERROR(qp_schedule_lookup(a->schedule, a->cfg->mass_kg, a->out.density_altitude_m, &sched));
+                     !QP_IS_ERROR(qp_schedule_lookup(a->schedule, a->cfg->mass_kg, a->out.density_altitude_m,
+                                                           a->out.speed_used_m_s, &sched));
         qp_real cmd;
         if (!QP_IS_ERROR(qp_governor_step(&a->governor, &a->gov_state, sched, valid, now, &cmd))) a->rpm_command = cmd;
     }

@@ -38,6 +38,7 @@ qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehic
     v->download_factor = QP_C(1.05);
     v->tail_arm_m = QP_C(0.95);
     v->tail_gear_ratio = QP_C(4.7);
+    v->tail_blade_mass_kg = QP_C(0.008);
     v->eff_gearbox = QP_C(0.95);
     v->eff_motor = QP_C(0.90);
     v->eff_esc = QP_C(0.97);

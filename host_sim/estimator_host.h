@@ -18,6 +18,7 @@ typedef struct {
     bool all_finite;
     double t[EST_TRACE_MAX], corr[EST_TRACE_MAX], raw[EST_TRACE_MAX], truth[EST_TRACE_MAX];
     unsigned flags[EST_TRACE_MAX];
+    double k_hover, k_forward; /* the learned corrections at the end of the log */
 } est_trace;
 
 /* The compiled-in map of host_sim/vehicles/responder_700.ini (tables/maps/, made by qoptr map). */

@@ -23,7 +23,7 @@ static void usage(FILE *f)
             "  endurance   --vehicle FILE [--mass-kg M] [--speed-mps V] [--headwind-mps W] [--max-speed-mps V]\n"
             "              [--json] [--plot F.svg]\n"
             "  schedule    --vehicle FILE [--mass-kg M] [--speed-mps V] [--density-altitude-m H] [--rpm-step S]\n"
-            "              [--json] [--table FILE.csv|FILE.c]\n"
+            "              [--json] [--table FILE.csv|FILE.json|FILE.c] [--plot FILE.svg]\n"
             "  map         --vehicle FILE --out FILE.c [--name NAME]   (compiled-in performance map)\n"
             "  simulate    --vehicle FILE --mission FILE --out LOG.csv [--seed N]\n"
             "  replay      --vehicle FILE --log LOG.csv --out EST.csv [--plot F.svg] [--model-drag-scale S]\n"

@@ -29,6 +29,7 @@ int vehicle_file_load(const char *path, vehicle_file *vf, char *err, size_t errl
     v->eff_gearbox = v->eff_motor = v->eff_esc = 1.0f;
     v->load_factor = 1.3f;
     v->tip_mach_max = 0.6f;
+    v->tail_blade_mass_kg = 0.008f; /* [tail_rotor] blade_mass_kg, if absent: a 700-class tail blade */
     char rotor_path[512] = "";
     double tr_radius = 0, tr_cut = 0, tr_chord = 0;
     int tr_blades = 2;
@@ -79,6 +80,7 @@ int vehicle_file_load(const char *path, vehicle_file *vf, char *err, size_t errl
             else if (!strcmp(k, "blades")) tr_blades = (int)x;
             else if (!strcmp(k, "gear_ratio")) v->tail_gear_ratio = (qp_real)x;
             else if (!strcmp(k, "arm_m")) v->tail_arm_m = (qp_real)x;
+            else if (!strcmp(k, "blade_mass_kg")) v->tail_blade_mass_kg = (qp_real)x;
             else ERR("%s: unknown key in [tail_rotor]", k);
         } else if (!strcmp(section, "drivetrain")) {
             if (!num) ERR("%s: not a finite number", k);

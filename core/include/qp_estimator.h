@@ -37,7 +37,7 @@ typedef struct {
     qp_real mass_kg;
     uint32_t timeout_ms;            /**< a sample older than this is stale */
     uint32_t frozen_ms;             /**< an unchanged rotor speed this long while current varies is frozen */
-    qp_real correction_tau_s;       /**< time constant of the model-bias correction */
+    qp_real correction_tau_s;       /**< time constant of the model-bias corrections */
     qp_real correction_min, correction_max;
     qp_real outlier_ratio;          /**< |measured/predicted/correction - 1| above this is an outlier */
     qp_real soc_voltage_tau_s;      /**< time constant pulling coulomb counting toward the voltage */
@@ -69,7 +69,9 @@ typedef enum {
 
 typedef struct {
     qp_real density_kg_m3, density_altitude_m, speed_used_m_s, rpm_used;
-    qp_real power_pred_raw_w, power_pred_corr_w, power_meas_w, correction;
+    qp_real power_pred_raw_w, power_pred_corr_w, power_meas_w;
+    qp_real correction;            /**< corrected / raw prediction at this condition */
+    qp_real correction_hover, correction_forward;  /**< the two learned factors (see README) */
     qp_real soc, soc_sigma, energy_j;
     qp_real endurance_now_s, endurance_raw_s, endurance_best_s, best_endurance_speed_m_s;
     qp_real best_range_speed_m_s, range_m;
@@ -84,7 +86,9 @@ typedef struct {
 typedef struct {
     bool initialised;
     uint32_t last_ms;
-    qp_real correction, soc, soc_var;
+    qp_real k_hover, k_forward;    /**< model-bias corrections of the hover branch and of the map */
+    bool learned_hover, learned_forward;
+    qp_real soc, soc_var;
     qp_real last_rpm, last_current;
     qp_real speed_f, climb_f;      /**< filtered airspeed and climb rate */
     uint32_t rpm_same_since_ms;

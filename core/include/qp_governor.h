@@ -1,5 +1,5 @@
-/* Qoptr rotor-speed command: a compiled-in schedule (minimum-power rotor speed against mass and
- * density altitude) and the command to the governor, rate limited with hysteresis. */
+/* Qoptr rotor-speed command: a compiled-in schedule (minimum-power rotor speed against mass,
+ * density altitude and airspeed) and the command to the governor, rate limited with hysteresis. */
 #ifndef QP_GOVERNOR_H
 #define QP_GOVERNOR_H
 
@@ -7,12 +7,14 @@
 
 #define QP_SCHED_NM 7
 #define QP_SCHED_NH 7
+#define QP_SCHED_NV 6
 
-/** Schedule table written by `qoptr schedule --table FILE.c` (hover, mass x density altitude). */
+/** Schedule table written by `qoptr schedule --table FILE.c`: mass x density altitude x airspeed. */
 typedef struct {
     float mass_kg[QP_SCHED_NM];
     float density_alt_m[QP_SCHED_NH];
-    float rpm[QP_SCHED_NM][QP_SCHED_NH];
+    float speed_m_s[QP_SCHED_NV];
+    float rpm[QP_SCHED_NM][QP_SCHED_NH][QP_SCHED_NV];
 } qp_schedule_table;
 
 typedef struct {
@@ -28,9 +30,9 @@ typedef struct {
     qp_real target_rpm, command_rpm;
 } qp_governor_state;
 
-/** Bilinear lookup, clamped. @return QP_OK, QP_WARN_MODEL_RANGE (clamped), QP_ERR_NULL, QP_ERR_NONFINITE. */
+/** Trilinear lookup, clamped. @return QP_OK, QP_WARN_MODEL_RANGE (clamped), QP_ERR_NULL, QP_ERR_NONFINITE. */
 QP_MUST_CHECK qp_status qp_schedule_lookup(const qp_schedule_table *t, qp_real mass_kg, qp_real density_alt_m,
-                                           qp_real *rpm);
+                                           qp_real speed_m_s, qp_real *rpm);
 
 /**
  * One governor step: hysteresis on the scheduled value, then a rate-limited move of the command.

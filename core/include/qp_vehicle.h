@@ -15,6 +15,7 @@ typedef struct {
     qp_real download_factor;      /**< main-rotor thrust / weight in hover (blockage), >= 1 */
     qp_real tail_arm_m;           /**< main shaft to tail-rotor hub */
     qp_real tail_gear_ratio;      /**< tail-rotor speed / main-rotor speed */
+    qp_real tail_blade_mass_kg;   /**< one tail blade (teetering stiff hub in forward flight) */
     qp_real eff_gearbox, eff_motor, eff_esc; /**< drivetrain efficiencies (0, 1] */
     qp_real avionics_w;           /**< electrical load besides the motor */
     uint8_t cells;                /**< battery cells in series */

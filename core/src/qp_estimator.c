@@ -242,8 +242,14 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
     bool i_ok = usable(&in->battery_a, now, cfg->timeout_ms, QP_C(-5.0), QP_C(500.0), &st->rejected);
     qp_real pmeas = v_ok && i_ok ? in->battery_v.value * in->battery_a.value : QP_C(0.0);
     if (!(v_ok && i_ok)) o.flags |= QP_EST_NO_POWER;
+    /* Model-bias correction, one factor per branch: the BEMT hover branch and the map err in
+     * different ways (a wrong drag area matters only in forward flight), so each keeps its own
+     * factor and a return to hover after cruise needs no relearning. A branch not learned yet
+     * starts from the other's factor (a wrong efficiency is common to both). */
+    qp_real *kc = hover_done ? &st->k_hover : &st->k_forward;
     if (!st->initialised) {
-        st->correction = QP_C(1.0);
+        st->k_hover = st->k_forward = QP_C(1.0);
+        st->learned_hover = st->learned_forward = false;
         /* state of charge from the voltage with the internal-resistance drop, else full */
         if (v_ok) {
             qp_real i_a = i_ok ? in->battery_a.value : QP_C(0.0);
@@ -255,18 +261,22 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
         st->soc_var = QP_C(0.05) * QP_C(0.05);
         st->initialised = true;
     }
-    /* model-bias correction: bounded, slow, outliers rejected */
+    if (hover_done && !st->learned_hover && st->learned_forward) st->k_hover = st->k_forward;
+    if (!hover_done && !st->learned_forward && st->learned_hover) st->k_forward = st->k_hover;
+    /* bounded, slow (first order, time constant tau), outliers rejected */
     if (v_ok && i_ok && praw > QP_C(1.0) && dt > QP_C(0.0)) {
         qp_real ratio = pmeas / praw;
-        if (qp_fabs(ratio / st->correction - QP_C(1.0)) > cfg->outlier_ratio) {
+        if (qp_fabs(ratio / *kc - QP_C(1.0)) > cfg->outlier_ratio) {
             o.flags |= QP_EST_OUTLIER;
             st->outliers++;
         } else {
             qp_real g = qp_min(dt / cfg->correction_tau_s, QP_C(1.0));
-            st->correction += g * (ratio - st->correction);
-            st->correction = qp_clamp(st->correction, cfg->correction_min, cfg->correction_max);
+            *kc = qp_clamp(*kc + g * (ratio - *kc), cfg->correction_min, cfg->correction_max);
+            if (hover_done) st->learned_hover = true;
+            else st->learned_forward = true;
         }
     }
+    qp_real ceff = *kc;
     /* energy: coulomb counting, pulled toward the voltage-based estimate */
     qp_real cap_c = v->capacity_ah * QP_C(3600.0);
     if (i_ok && dt > QP_C(0.0)) {
@@ -276,7 +286,7 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
     } else if (dt > QP_C(0.0)) {
         /* no current: integrate the predicted power instead (degraded) */
         qp_real vv = v_ok ? in->battery_v.value : QP_C(3.7) * (qp_real)v->cells;
-        st->soc -= praw * st->correction / vv * dt / cap_c;
+        st->soc -= praw * ceff / vv * dt / cap_c;
         st->soc_var += QP_C(1e-6) * dt;
     }
     if (v_ok && dt > QP_C(0.0)) {
@@ -301,37 +311,43 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
     unsigned kbest = 0;
     int krange = -1;
     qp_real best_ratio = QP_HUGE;
+    qp_real corr_w[QP_MAP_NV]; /* the slice with each branch's correction */
     for (unsigned k = 0; k < QP_MAP_NV; k++) {
         st->slice_w[k] = slice_at(cfg->map, k, im, wm, id, wd, ir, wr);
-        if (st->slice_w[k] < st->slice_w[kbest]) kbest = k;
-        qp_real vg = (qp_real)cfg->map->speed_m_s[k] - cfg->headwind_m_s;
+        qp_real vk = (qp_real)cfg->map->speed_m_s[k];
+        bool hv = vk < cfg->hover_speed_m_s && cfg->main_rotor != NULL;
+        corr_w[k] = st->slice_w[k] * (hv ? st->k_hover : st->k_forward);
+        if (corr_w[k] < corr_w[kbest]) kbest = k;
+        qp_real vg = vk - cfg->headwind_m_s;
         if (vg > QP_C(0.5)) {
-            qp_real rr = st->slice_w[k] / vg;
+            qp_real rr = corr_w[k] / vg;
             if (rr < best_ratio) {
                 best_ratio = rr;
                 krange = (int)k;
             }
         }
     }
-    qp_real pcorr = praw * st->correction;
+    qp_real pcorr = praw * ceff;
     qp_real e, eraw;
     if (QP_IS_ERROR(qp_battery_usable_energy(v, st->soc, pcorr, &e))) e = QP_C(0.0);
     if (QP_IS_ERROR(qp_battery_usable_energy(v, st->soc, praw, &eraw))) eraw = QP_C(0.0);
     o.power_pred_raw_w = praw;
     o.power_pred_corr_w = pcorr;
     o.power_meas_w = pmeas;
-    o.correction = st->correction;
+    o.correction = ceff;
+    o.correction_hover = st->k_hover;
+    o.correction_forward = st->k_forward;
     o.soc = st->soc;
     o.soc_sigma = qp_sqrt(st->soc_var);
     o.energy_j = e;
     o.endurance_now_s = pcorr > QP_C(1.0) ? e / pcorr : QP_C(0.0);
     o.endurance_raw_s = praw > QP_C(1.0) ? eraw / praw : QP_C(0.0);
-    qp_real pb = st->slice_w[kbest] * st->correction, eb;
+    qp_real pb = corr_w[kbest], eb;
     if (QP_IS_ERROR(qp_battery_usable_energy(v, st->soc, pb, &eb))) eb = QP_C(0.0);
     o.best_endurance_speed_m_s = (qp_real)cfg->map->speed_m_s[kbest];
     o.endurance_best_s = pb > QP_C(1.0) ? eb / pb : QP_C(0.0);
     if (krange >= 0) {
-        qp_real pr = st->slice_w[krange] * st->correction, er;
+        qp_real pr = corr_w[krange], er;
         if (QP_IS_ERROR(qp_battery_usable_energy(v, st->soc, pr, &er))) er = QP_C(0.0);
         o.best_range_speed_m_s = (qp_real)cfg->map->speed_m_s[krange];
         o.range_m = pr > QP_C(1.0) ? er / pr * ((qp_real)cfg->map->speed_m_s[krange] - cfg->headwind_m_s) : QP_C(0.0);
@@ -340,7 +356,8 @@ qp_status qp_est_step(const qp_est_config *cfg, qp_est_state *st, const qp_est_i
     if (o.flags) o.flags |= QP_EST_DEGRADED;
     /* never a NaN out */
     qp_real *all[] = {&o.density_kg_m3, &o.density_altitude_m, &o.speed_used_m_s, &o.rpm_used, &o.power_pred_raw_w,
-                      &o.power_pred_corr_w, &o.power_meas_w, &o.correction, &o.soc, &o.soc_sigma, &o.energy_j,
+                      &o.power_pred_corr_w, &o.power_meas_w, &o.correction, &o.correction_hover,
+                      &o.correction_forward, &o.soc, &o.soc_sigma, &o.energy_j,
                       &o.endurance_now_s, &o.endurance_raw_s, &o.endurance_best_s, &o.best_endurance_speed_m_s,
                       &o.best_range_speed_m_s, &o.range_m};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) *all[i] = fin(*all[i], &o.flags);

@@ -20,16 +20,23 @@ static unsigned seg(const float *ax, unsigned n, qp_real x, qp_real *w, bool *cl
     return i;
 }
 
-qp_status qp_schedule_lookup(const qp_schedule_table *t, qp_real mass, qp_real dalt, qp_real *rpm)
+qp_status qp_schedule_lookup(const qp_schedule_table *t, qp_real mass, qp_real dalt, qp_real speed, qp_real *rpm)
 {
     if (t == NULL || rpm == NULL) return QP_ERR_NULL;
-    if (!qp_finite(mass) || !qp_finite(dalt)) return QP_ERR_NONFINITE;
+    if (!qp_finite(mass) || !qp_finite(dalt) || !qp_finite(speed)) return QP_ERR_NONFINITE;
     bool c = false;
-    qp_real wm, wh;
+    qp_real wm, wh, wv;
     unsigned i = seg(t->mass_kg, QP_SCHED_NM, mass, &wm, &c), j = seg(t->density_alt_m, QP_SCHED_NH, dalt, &wh, &c);
-    qp_real a = (qp_real)t->rpm[i][j] + wh * ((qp_real)t->rpm[i][j + 1] - (qp_real)t->rpm[i][j]);
-    qp_real b = (qp_real)t->rpm[i + 1][j] + wh * ((qp_real)t->rpm[i + 1][j + 1] - (qp_real)t->rpm[i + 1][j]);
-    *rpm = a + wm * (b - a);
+    unsigned k = seg(t->speed_m_s, QP_SCHED_NV, speed, &wv, &c);
+    qp_real f[2][2];
+    for (unsigned a = 0; a < 2; a++)
+        for (unsigned b = 0; b < 2; b++) {
+            const float *r = t->rpm[i + a][j + b];
+            f[a][b] = (qp_real)r[k] + wv * ((qp_real)r[k + 1] - (qp_real)r[k]);
+        }
+    qp_real lo = f[0][0] + wh * (f[0][1] - f[0][0]);
+    qp_real hi = f[1][0] + wh * (f[1][1] - f[1][0]);
+    *rpm = lo + wm * (hi - lo);
     return c ? QP_WARN_MODEL_RANGE : QP_OK;
 }
 

@@ -23,6 +23,7 @@ qp_status qp_vehicle_validate(const qp_vehicle_def *v, qp_diag *d)
              {v->download_factor, QP_C(1.0), QP_C(1.5), "download_factor"},
              {v->tail_arm_m, QP_C(0.05), QP_C(50.0), "tail_arm_m"},
              {v->tail_gear_ratio, QP_C(0.5), QP_C(20.0), "tail_gear_ratio"},
+             {v->tail_blade_mass_kg, QP_C(1e-4), QP_C(100.0), "tail_blade_mass_kg"},
              {v->eff_gearbox, QP_C(0.3), QP_C(1.0), "eff_gearbox"},
              {v->eff_motor, QP_C(0.3), QP_C(1.0), "eff_motor"},
              {v->eff_esc, QP_C(0.3), QP_C(1.0), "eff_esc"},
@@ -136,19 +137,48 @@ qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *mr, const qp
         p.main_thrust_n = r.thrust_n;
         p.collective_rad = fo.collective_rad;
     }
-    /* tail rotor: anti-torque thrust, trimmed as a hovering rotor (conservative in forward flight) */
+    /* tail rotor: the anti-torque thrust. In hover it is trimmed by BEMT; in forward flight by the
+     * forward-flight module as an edgewise rotor (free stream in its disk plane, shaft fixed, no
+     * cyclic, a teetering stiff hub with the tail blade mass), so it gains from translational lift
+     * as the main rotor does. */
     qp_real q = p.main_shaft_w / omega;
-    p.tail_thrust_n = q / v->tail_arm_m;
-    hop.rotor_speed_rpm = opt->rotor_speed_rpm * v->tail_gear_ratio;
-    hop.climb_speed_m_s = QP_C(0.0);
-    qp_hover_result th;
-    qp_status ts = qp_hover_trim(tr, &hop, qp_max(p.tail_thrust_n, QP_C(0.01)), tws, &th, NULL, d);
-    if (QP_IS_ERROR(ts)) return ts;
-    p.tail_shaft_w = th.power_w;
-    p.evaluations += th.evaluations;
+    p.tail_thrust_n = qp_max(q / v->tail_arm_m, QP_C(0.01));
+    qp_status ts;
+    if (speed < QP_C(1.0) || fws == NULL || hub == NULL) {
+        hop.rotor_speed_rpm = opt->rotor_speed_rpm * v->tail_gear_ratio;
+        hop.climb_speed_m_s = QP_C(0.0);
+        qp_hover_result th;
+        ts = qp_hover_trim(tr, &hop, p.tail_thrust_n, tws, &th, NULL, d);
+        if (QP_IS_ERROR(ts)) return ts;
+        p.tail_shaft_w = th.power_w;
+        p.evaluations += th.evaluations;
+    } else {
+        qp_hub_def thd;
+        memset(&thd, 0, sizeof thd);
+        thd.kind = QP_HUB_TEETER_STIFF;
+        thd.mass_m0_kg_m = v->tail_blade_mass_kg / tr->radius_m; /* uniform along the span */
+        qp_hub th_hub;
+        ts = qp_hub_init(&thd, tr, &th_hub, d);
+        if (QP_IS_ERROR(ts)) return ts;
+        qp_forward_op to = *opt;
+        to.rotor_speed_rpm = opt->rotor_speed_rpm * v->tail_gear_ratio;
+        to.speed_m_s = speed;
+        to.shaft_angle_rad = QP_C(0.0);
+        to.cyclic_1c_rad = to.cyclic_1s_rad = QP_C(0.0);
+        to.collective_rad = QP_C(0.1);
+        /* the tail's periodic state is not kept between calls: a cold solve each time (host
+         * map and schedule generation only; flight code uses the map in forward flight) */
+        qp_forward_ws tfw;
+        ts = qp_forward_ws_reset(&tfw);
+        if (QP_IS_ERROR(ts)) return ts;
+        qp_forward_result tr_res;
+        ts = qp_forward_trim(tr, &th_hub, &to, QP_TRIM_COLLECTIVE, p.tail_thrust_n, QP_C(0.0), &tfw, &tr_res, d);
+        if (QP_IS_ERROR(ts)) return ts;
+        p.tail_shaft_w = tr_res.power_w;
+    }
     p.shaft_w = p.main_shaft_w + p.tail_shaft_w;
     p.electrical_w = p.shaft_w / (v->eff_gearbox * v->eff_motor * v->eff_esc) + v->avionics_w;
-    p.status = st | (ts & QP_WARN_STALL);
+    p.status = st | (ts & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED));
     if (!qp_finite(p.electrical_w)) return fail(d, "solution", QP_ERR_NO_SOLUTION);
     *out = p;
     return p.status;

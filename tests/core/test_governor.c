@@ -40,15 +40,23 @@ static void test_schedule_lookup(void)
     qp_schedule_table t;
     for (int i = 0; i < QP_SCHED_NM; i++) {
         t.mass_kg[i] = (float)(6 + i);
-        for (int j = 0; j < QP_SCHED_NH; j++) t.rpm[i][j] = (float)(1250 + 10 * i + 5 * j);
+        for (int j = 0; j < QP_SCHED_NH; j++)
+            for (int k = 0; k < QP_SCHED_NV; k++) t.rpm[i][j][k] = (float)(1250 + 10 * i + 5 * j + 2 * k);
     }
     for (int j = 0; j < QP_SCHED_NH; j++) t.density_alt_m[j] = (float)(500 * j);
+    for (int k = 0; k < QP_SCHED_NV; k++) t.speed_m_s[k] = (float)(5 * k);
     qp_real r;
-    CHECK(qp_schedule_lookup(&t, 8.5f, 750.0f, &r) == QP_OK);
+    /* linear data: trilinear interpolation is exact */
+    CHECK(qp_schedule_lookup(&t, 8.5f, 750.0f, 0.0f, &r) == QP_OK);
     CHECK_NEAR(r, 1250 + 25 + 7.5, 1e-3);
-    CHECK(qp_schedule_lookup(&t, 20.0f, 750.0f, &r) == QP_WARN_MODEL_RANGE);
+    CHECK(qp_schedule_lookup(&t, 8.5f, 750.0f, 12.5f, &r) == QP_OK);
+    CHECK_NEAR(r, 1250 + 25 + 7.5 + 5, 1e-3);
+    CHECK(qp_schedule_lookup(&t, 20.0f, 750.0f, 0.0f, &r) == QP_WARN_MODEL_RANGE);
     CHECK_NEAR(r, 1250 + 60 + 7.5, 1e-3);
-    CHECK(qp_schedule_lookup(&t, NAN, 0.0f, &r) == QP_ERR_NONFINITE);
+    CHECK(qp_schedule_lookup(&t, 8.5f, 750.0f, 40.0f, &r) == QP_WARN_MODEL_RANGE); /* clamped at 25 m/s */
+    CHECK_NEAR(r, 1250 + 25 + 7.5 + 10, 1e-3);
+    CHECK(qp_schedule_lookup(&t, NAN, 0.0f, 0.0f, &r) == QP_ERR_NONFINITE);
+    CHECK(qp_schedule_lookup(&t, 8.0f, 0.0f, NAN, &r) == QP_ERR_NONFINITE);
 }
 
 int main(void)

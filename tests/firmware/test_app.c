@@ -19,6 +19,7 @@ static void test_vehicle_matches_file(void)
     CHECK_NEAR(v.download_factor, vf.v.download_factor, 1e-6);
     CHECK_NEAR(v.tail_arm_m, vf.v.tail_arm_m, 1e-6);
     CHECK_NEAR(v.tail_gear_ratio, vf.v.tail_gear_ratio, 1e-6);
+    CHECK_NEAR(v.tail_blade_mass_kg, vf.v.tail_blade_mass_kg, 1e-9);
     CHECK_NEAR(v.eff_gearbox * v.eff_motor * v.eff_esc, vf.v.eff_gearbox * vf.v.eff_motor * vf.v.eff_esc, 1e-6);
     CHECK_NEAR(v.avionics_w, vf.v.avionics_w, 1e-6);
     CHECK(v.cells == vf.v.cells && v.n_ocv == vf.v.n_ocv);

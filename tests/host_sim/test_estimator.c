@@ -78,18 +78,21 @@ static void test_golden_regression(void)
     CHECK(csv_close("build/replay_est.csv", EST, 0.5, 3e-3, &rows) == 0);
 }
 
-/* Largest relative error of the corrected (or raw) endurance against the truth after 60 s,
- * outside 15 s settling windows after the mission's commanded step changes (the true
- * endurance itself jumps there; no causal estimator can follow a step within a sample). */
+/* Largest relative error of the corrected (or raw) endurance against the truth after 60 s.
+ * Left out: the truth jumps at the mission's commanded steps (the simulator switches speed
+ * instantly) and a causal estimator needs time to follow: 2 s after a change between hover,
+ * descent and cruise (the 0.5 s input filter; each branch keeps its learned correction), and
+ * 12 s after the cruise speed changes from 12 to 18 m/s (a wrong drag area makes the model's bias
+ * speed-dependent, so the forward correction must relearn at the new speed; 10 s time constant). */
 static double settled_error(const est_trace *t, bool raw)
 {
-    static const double steps[] = {30, 50, 230, 350, 410, 430};
+    static const double steps[] = {30, 50, 230, 350, 410, 430}, windows[] = {2, 2, 12, 2, 2, 2};
     double worst = 0;
     for (int i = 0; i < t->n; i++) {
         if (t->t[i] < 60) continue;
         bool skip = false;
         for (size_t k = 0; k < sizeof steps / sizeof steps[0]; k++)
-            if (t->t[i] >= steps[k] && t->t[i] < steps[k] + 15) skip = true;
+            if (t->t[i] >= steps[k] && t->t[i] < steps[k] + windows[k]) skip = true;
         if (skip) continue;
         double e = fabs((raw ? t->raw[i] : t->corr[i]) / t->truth[i] - 1);
         if (e > worst) worst = e;
@@ -118,6 +121,11 @@ static void test_wrong_model_converges(void)
     printf("  wrong model: corrected within %.1f %%, uncorrected off by up to %.1f %%\n", 100 * ec, 100 * er);
     CHECK(ec < 0.05);
     CHECK(er > 0.10);
+    /* the branches learn different biases: hover sees the efficiency error only (model motor
+     * efficiency 0.80 against 0.90: about 0.89), the map also the over-predicted drag (lower) */
+    printf("  learned corrections: hover %.3f, forward %.3f\n", t.k_hover, t.k_forward);
+    CHECK(fabs(t.k_hover - 0.80 / 0.90) < 0.03);
+    CHECK(t.k_forward < t.k_hover - 0.05);
     CHECK(t.all_finite);
 }
 

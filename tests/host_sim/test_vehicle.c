@@ -83,6 +83,26 @@ static void test_power_composition(void)
     qp_power pf;
     CHECK(!QP_IS_ERROR(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, 8.0f, 12.0f, 0.0f, &h1, &h2, &fw, &pf, &d)));
     CHECK(pf.electrical_w < p.electrical_w); /* the bucket: less power at cruise than in hover */
+    /* the tail rotor in forward flight is an edgewise rotor (forward-flight module): close to its
+     * hover power at walking pace, and helped by translational lift at cruise */
+    qp_hover_op thop;
+    memset(&thop, 0, sizeof thop);
+    thop.rotor_speed_rpm = 1500 * vf.v.tail_gear_ratio;
+    thop.tip_loss = thop.root_loss = true;
+    thop.air = op.air;
+    qp_hover_ws tw;
+    qp_hover_result th;
+    CHECK(qp_hover_ws_reset(&tw) == QP_OK);
+    CHECK(!QP_IS_ERROR(qp_hover_trim(&tr, &thop, pf.tail_thrust_n, &tw, &th, NULL, &d)));
+    printf("  tail rotor at 12 m/s: %.1f W for %.2f N (hovering tail rotor: %.1f W)\n", (double)pf.tail_shaft_w,
+           (double)pf.tail_thrust_n, (double)th.power_w);
+    CHECK(pf.tail_shaft_w > 0.3 * th.power_w && pf.tail_shaft_w < th.power_w);
+    qp_power p1;
+    CHECK(!QP_IS_ERROR(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, 8.0f, 1.0f, 0.0f, &h1, &h2, &fw, &p1, &d)));
+    CHECK(!QP_IS_ERROR(qp_hover_trim(&tr, &thop, p1.tail_thrust_n, &tw, &th, NULL, &d)));
+    printf("  tail rotor at 1 m/s: %.1f W for %.2f N (hovering tail rotor: %.1f W)\n", (double)p1.tail_shaft_w,
+           (double)p1.tail_thrust_n, (double)th.power_w);
+    CHECK_REL(p1.tail_shaft_w, th.power_w, 0.05);
     CHECK(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, NAN, 0.0f, 0.0f, &h1, &h2, &fw, &p, &d) == QP_ERR_NONFINITE);
     CHECK(d.field && !strcmp(d.field, "mass_kg"));
 }
