@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "rotor_file.h"
 #include "svg.h"
+#include "vehicle_file.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -63,6 +64,149 @@ static void print_json(const qp_forward_op *op, const qp_forward_result *r, qp_s
     printf("}\n");
 }
 
+/* --trim vehicle: the free-flight trim of a vehicle file's helicopter (main and tail rotor,
+ * fuselage drag, arms about the centre of gravity) at one speed or over a sweep. */
+static int forward_vehicle(const char *vpath, const char *rotor_path, double speed, const char *sweep, double mass,
+                           bool json, const char *plot)
+{
+    static vehicle_file vf;
+    if (!cli_load_vehicle("--vehicle", vpath, &vf)) return CLI_USAGE;
+    static rotor_file rf;
+    if (rotor_path) {
+        if (!cli_load_rotor("--rotor", rotor_path, &rf)) return CLI_USAGE;
+        vf.main = rf;
+    }
+    if (!vf.main.has_hub) {
+        fprintf(stderr, "qoptr: the main rotor has no [hub] section (needed for forward flight)\n");
+        return CLI_USAGE;
+    }
+    if (isnan(mass)) mass = vf.v.mass_kg;
+    qp_rotor mr, tr;
+    qp_hub hub;
+    qp_diag d = {0};
+    if (QP_IS_ERROR(qp_rotor_init(&vf.main.def, &mr, &d)) || QP_IS_ERROR(qp_rotor_init(&vf.tail, &tr, &d)) ||
+        QP_IS_ERROR(qp_hub_init(&vf.main.hub, &mr, &hub, &d))) {
+        fprintf(stderr, "qoptr: --vehicle: invalid %s\n", d.field ? d.field : "rotor");
+        return CLI_USAGE;
+    }
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = vf.v.rpm_nominal;
+    op.air = vf.main.op.air;
+    op.aero = vf.main.op.aero;
+    op.tip_loss = vf.main.op.tip_loss;
+    op.inflow = vf.main.inflow;
+    op.n_azimuth = (uint8_t)vf.main.n_azimuth;
+    /* start: the hover trim's collective */
+    qp_hover_ws hw;
+    qp_hover_result h;
+    if (qp_hover_ws_reset(&hw) != QP_OK) return 1;
+    qp_status hs = qp_hover_trim(&mr, &vf.main.op, (qp_real)(mass * 9.80665), &hw, &h, NULL, &d);
+    op.collective_rad = QP_IS_ERROR(hs) ? (qp_real)(5 * D2R) : h.collective_rad;
+    double v0 = speed, v1 = speed;
+    int n = 1;
+    if (sweep && (!cli_parse_range(sweep, &v0, &v1, &n) || v0 < 1 || !(v1 > v0) || n > 200)) {
+        fprintf(stderr, "qoptr: --sweep-speed-mps A:B:N with 1 <= A < B and N <= 200 (the free-flight trim starts at 1 m/s)\n");
+        return CLI_USAGE;
+    }
+    qp_forward_ws mw, tw;
+    if (qp_forward_ws_reset(&mw) != QP_OK || qp_forward_ws_reset(&tw) != QP_OK) return 1;
+    qp_vehicle_trim t;
+    memset(&t, 0, sizeof t);
+    static double xs[200], pw[200], pitch[200], roll[200];
+    int np = 0;
+    if (sweep && !json)
+        printf("speed_mps  power_w  main_w  tail_w  pitch_deg  roll_deg  coll_deg  c1c_deg  c1s_deg  tail_deg  iterations  status\n");
+    for (int i = 0; i < n; i++) {
+        op.speed_m_s = (qp_real)(n > 1 ? v0 + (v1 - v0) * i / (n - 1) : v0);
+        qp_status st = qp_vehicle_trim_free(&vf.v, &vf.geom, &mr, &hub, &tr, &op, (qp_real)mass, &mw, &tw, &t, &d);
+        if (QP_IS_ERROR(st)) {
+            fprintf(stderr, "qoptr: forward --trim vehicle: %s%s%s\n", qp_status_str(st), d.field ? ": " : "", d.field ? d.field : "");
+            return CLI_USAGE;
+        }
+        if (json && !sweep) {
+            printf("{");
+            json_num(stdout, "status", st, true);
+            json_num(stdout, "speed_mps", op.speed_m_s, true);
+            json_num(stdout, "mass_kg", mass, true);
+            json_num(stdout, "mu", t.main.mu, true);
+            json_num(stdout, "ct", t.main.ct, true);
+            json_num(stdout, "ch", t.main.ch, true);
+            json_num(stdout, "cy", t.main.cy, true);
+            json_num(stdout, "cq", t.main.cq, true);
+            json_num(stdout, "cp", t.main.cp, true);
+            json_num(stdout, "cmx", t.main.cmx, true);
+            json_num(stdout, "cmy", t.main.cmy, true);
+            json_num(stdout, "power_w", t.shaft_power_w, true);
+            json_num(stdout, "main_power_w", t.main_power_w, true);
+            json_num(stdout, "tail_power_w", t.tail_power_w, true);
+            json_num(stdout, "power_induced_w", t.main.power_induced_w, true);
+            json_num(stdout, "power_profile_w", t.main.power_profile_w, true);
+            json_num(stdout, "thrust_n", t.main_thrust_n, true);
+            json_num(stdout, "tail_thrust_n", t.tail_thrust_n, true);
+            json_num(stdout, "coning_deg", t.main.coning_rad / D2R, true);
+            json_num(stdout, "beta_long_deg", t.main.beta_1c_rad / D2R, true);
+            json_num(stdout, "beta_lat_deg", t.main.beta_1s_rad / D2R, true);
+            json_num(stdout, "collective_deg", t.collective_rad / D2R, true);
+            json_num(stdout, "cyclic_long_deg", t.cyclic_1c_rad / D2R, true);
+            json_num(stdout, "cyclic_lat_deg", t.cyclic_1s_rad / D2R, true);
+            json_num(stdout, "tail_collective_deg", t.tail_collective_rad / D2R, true);
+            json_num(stdout, "pitch_deg", t.pitch_rad / D2R, true);
+            json_num(stdout, "roll_deg", t.roll_rad / D2R, true);
+            json_num(stdout, "alpha_shaft_deg", (vf.geom.shaft_tilt_rad - t.pitch_rad) / D2R, true);
+            json_num(stdout, "alpha_tpp_deg", t.main.alpha_tpp_rad / D2R, true);
+            json_num(stdout, "residual", t.residual, true);
+            json_num(stdout, "revolutions", t.main.revolutions, true);
+            json_num(stdout, "trim_iterations", t.iterations, true);
+            json_num(stdout, "trim_solves", t.solves, false);
+            printf("}\n");
+        } else if (!sweep) {
+            printf("%s at %.2f m/s, %.2f kg, free-flight trim: status %s (%u iterations, residual %.1e)\n", vf.name,
+                   (double)op.speed_m_s, mass, qp_status_str(st), (unsigned)t.iterations, (double)t.residual);
+            printf("  power %.1f W (main %.1f W, tail %.1f W); tail thrust %.2f N\n", (double)t.shaft_power_w,
+                   (double)t.main_power_w, (double)t.tail_power_w, (double)t.tail_thrust_n);
+            printf("  attitude: pitch %+.2f deg, roll %+.2f deg; collective %.2f deg, cyclic 1c %+.2f deg, 1s %+.2f deg, tail %.2f deg\n",
+                   (double)t.pitch_rad / D2R, (double)t.roll_rad / D2R, (double)t.collective_rad / D2R,
+                   (double)t.cyclic_1c_rad / D2R, (double)t.cyclic_1s_rad / D2R, (double)t.tail_collective_rad / D2R);
+        } else {
+            printf("%9.2f %8.1f %7.1f %7.1f %10.2f %9.2f %9.2f %8.2f %8.2f %9.2f %11u %7d\n", (double)op.speed_m_s,
+                   (double)t.shaft_power_w, (double)t.main_power_w, (double)t.tail_power_w, (double)t.pitch_rad / D2R,
+                   (double)t.roll_rad / D2R, (double)t.collective_rad / D2R, (double)t.cyclic_1c_rad / D2R,
+                   (double)t.cyclic_1s_rad / D2R, (double)t.tail_collective_rad / D2R, (unsigned)t.iterations, st);
+            if (!(st & QP_WARN_NOT_CONVERGED)) {
+                xs[np] = op.speed_m_s;
+                pw[np] = t.shaft_power_w;
+                pitch[np] = t.pitch_rad / D2R;
+                roll[np] = t.roll_rad / D2R;
+                np++;
+            }
+        }
+    }
+    if (plot && sweep) {
+        svg_panel p[2];
+        memset(p, 0, sizeof p);
+        p[0].title = "Shaft power (main + tail)";
+        p[0].xlabel = "speed (m/s)";
+        p[0].ylabel = "W";
+        p[1].title = "Fuselage attitude";
+        p[1].xlabel = "speed (m/s)";
+        p[1].ylabel = "deg";
+        svg_series a = {xs, pw, np, "power", 0, 1, 0}, b = {xs, pitch, np, "pitch", 0, 1, 0}, c = {xs, roll, np, "roll", 1, 1, 0};
+        p[0].s[0] = a;
+        p[0].n_series = 1;
+        p[1].s[0] = b;
+        p[1].s[1] = c;
+        p[1].n_series = 2;
+        char title[128];
+        snprintf(title, sizeof title, "%s, free-flight trim at %.1f kg", vf.name, mass);
+        if (svg_write(plot, title, p, 2, 2)) {
+            fprintf(stderr, "qoptr: --plot: cannot write '%s'\n", plot);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 int cmd_forward(int argc, char **argv)
 {
     bool used[256];
@@ -70,6 +214,22 @@ int cmd_forward(int argc, char **argv)
     cli_args a;
     cli_init(&a, argc, argv, used);
     const char *path = cli_get(&a, "--rotor");
+    const char *trim0 = cli_get(&a, "--trim");
+    if (trim0 && !strcmp(trim0, "vehicle")) {
+        const char *veh = cli_get(&a, "--vehicle"), *sw = cli_get(&a, "--sweep-speed-mps"), *pl = cli_get(&a, "--plot");
+        double v = NAN, mass = NAN;
+        bool has_v = cli_get(&a, "--speed-mps") != NULL, has_m = cli_get(&a, "--mass-kg") != NULL;
+        if ((has_v && !cli_number(&a, "--speed-mps", &v, true)) || (has_m && !cli_number(&a, "--mass-kg", &mass, true)))
+            return CLI_USAGE;
+        bool js = cli_flag(&a, "--json");
+        if (!cli_all_used(&a)) return CLI_USAGE;
+        if (!veh || (!has_v && !sw) || (has_v && !(v >= 1 && v <= 80)) || (has_m && !(mass > 0))) {
+            fprintf(stderr, "qoptr: forward --trim vehicle needs --vehicle FILE and --speed-mps V (1..80) or "
+                            "--sweep-speed-mps A:B:N [--mass-kg M] [--rotor FILE] [--json] [--plot F.svg]\n");
+            return CLI_USAGE;
+        }
+        return forward_vehicle(veh, path, v, sw, mass, js, pl);
+    }
     static rotor_file rf;
     if (!cli_load_rotor("--rotor", path, &rf)) return CLI_USAGE;
     if (!rf.has_hub) {
@@ -120,11 +280,8 @@ int cmd_forward(int argc, char **argv)
         if (!strcmp(trim, "prescribed")) mode = QP_TRIM_PRESCRIBED;
         else if (!strcmp(trim, "thrust")) mode = QP_TRIM_THRUST;
         else if (!strcmp(trim, "windtunnel")) mode = QP_TRIM_WINDTUNNEL;
-        else if (!strcmp(trim, "vehicle")) {
-            fprintf(stderr, "qoptr: --trim vehicle is not implemented yet (needs the vehicle model)\n");
-            return CLI_USAGE;
-        } else {
-            fprintf(stderr, "qoptr: --trim: '%s' is not prescribed, thrust or windtunnel\n", trim);
+        else {
+            fprintf(stderr, "qoptr: --trim: '%s' is not prescribed, thrust, windtunnel or vehicle\n", trim);
             return CLI_USAGE;
         }
     }

@@ -82,6 +82,13 @@ int vehicle_file_load(const char *path, vehicle_file *vf, char *err, size_t errl
             else if (!strcmp(k, "arm_m")) v->tail_arm_m = (qp_real)x;
             else if (!strcmp(k, "blade_mass_kg")) v->tail_blade_mass_kg = (qp_real)x;
             else ERR("%s: unknown key in [tail_rotor]", k);
+        } else if (!strcmp(section, "geometry")) {
+            if (!num) ERR("%s: not a finite number", k);
+            if (!strcmp(k, "hub_x_m")) o.geom.hub_x_m = (qp_real)x;
+            else if (!strcmp(k, "hub_z_m")) o.geom.hub_z_m = (qp_real)x;
+            else if (!strcmp(k, "tail_z_m")) o.geom.tail_z_m = (qp_real)x;
+            else if (!strcmp(k, "shaft_tilt_deg")) o.geom.shaft_tilt_rad = (qp_real)(x * 3.14159265358979 / 180.0);
+            else ERR("%s: unknown key in [geometry]", k);
         } else if (!strcmp(section, "drivetrain")) {
             if (!num) ERR("%s: not a finite number", k);
             if (!strcmp(k, "gearbox_efficiency")) v->eff_gearbox = (qp_real)x;
@@ -117,7 +124,7 @@ int vehicle_file_load(const char *path, vehicle_file *vf, char *err, size_t errl
             else if (!strcmp(k, "advancing_tip_mach_max")) v->tip_mach_max = (qp_real)x;
             else ERR("%s: unknown key in [rotor_speed]", k);
         } else {
-            ERR("unknown section [%s] (vehicle, tail_rotor, drivetrain, battery, rotor_speed)", section);
+            ERR("unknown section [%s] (vehicle, tail_rotor, geometry, drivetrain, battery, rotor_speed)", section);
         }
     }
     fclose(f);

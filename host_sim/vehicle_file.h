@@ -9,6 +9,7 @@ typedef struct {
     qp_vehicle_def v;
     rotor_file main;           /* main rotor (with its [hub] for forward flight) */
     qp_rotor_def tail;         /* tail rotor */
+    qp_vehicle_geometry geom;  /* [geometry]: arms for the free-flight trim */
     char name[64];
 } vehicle_file;
 

@@ -44,8 +44,11 @@ typedef int32_t qp_status;
 
 #if defined(__GNUC__) || defined(__clang__)
 #define QP_MUST_CHECK __attribute__((warn_unused_result))
+/* keeps a rarely taken path's large locals out of its caller's stack frame */
+#define QP_NOINLINE __attribute__((noinline))
 #else
 #define QP_MUST_CHECK
+#define QP_NOINLINE
 #endif
 
 /** True for error statuses. */

@@ -107,6 +107,76 @@ static void test_power_composition(void)
     CHECK(d.field && !strcmp(d.field, "mass_kg"));
 }
 
+/* Free-flight trim (forward-flight trim mode d): main-rotor controls, tail-rotor pitch and the
+ * fuselage attitude for level flight. Checked: convergence over the speed range; the equilibrium
+ * re-derived here from independent solves at the trimmed controls (forces along the flight path
+ * and the vertical); the anti-torque balance; power close to the simpler propulsive trim. */
+static void test_free_flight_trim(void)
+{
+    static vehicle_file vf;
+    char err[300];
+    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
+    qp_rotor mr, tr;
+    qp_hub hub;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&vf.main.def, &mr, &d) == QP_OK && qp_rotor_init(&vf.tail, &tr, &d) == QP_OK);
+    CHECK(qp_hub_init(&vf.main.hub, &mr, &hub, &d) == QP_OK);
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = 1500;
+    op.air = vf.main.op.air;
+    op.tip_loss = true;
+    op.inflow = QP_INFLOW_DREES;
+    op.n_azimuth = 24;
+    op.collective_rad = (qp_real)(5 * 3.14159265 / 180);
+    qp_forward_ws mw, tw, fw;
+    qp_hover_ws h1, h2;
+    CHECK(qp_forward_ws_reset(&mw) == QP_OK && qp_forward_ws_reset(&tw) == QP_OK && qp_forward_ws_reset(&fw) == QP_OK);
+    CHECK(qp_hover_ws_reset(&h1) == QP_OK && qp_hover_ws_reset(&h2) == QP_OK);
+    qp_vehicle_trim t;
+    memset(&t, 0, sizeof t);
+    const double W = 8.0 * 9.80665;
+    for (double v = 5; v <= 25; v += 5) {
+        op.speed_m_s = (qp_real)v;
+        qp_status s = qp_vehicle_trim_free(&vf.v, &vf.geom, &mr, &hub, &tr, &op, 8.0f, &mw, &tw, &t, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        CHECK(t.residual < 2e-3);
+        /* independent re-solve at the trimmed controls: the rotor force balances weight and drag */
+        qp_forward_op o = op;
+        o.shaft_angle_rad = vf.geom.shaft_tilt_rad - t.pitch_rad;
+        o.collective_rad = t.collective_rad;
+        o.cyclic_1c_rad = t.cyclic_1c_rad;
+        o.cyclic_1s_rad = t.cyclic_1s_rad;
+        qp_forward_ws w2 = mw;
+        qp_forward_result r;
+        CHECK(!QP_IS_ERROR(qp_forward_solve(&mr, &hub, &o, &w2, &r, &d)));
+        double D = 0.5 * op.air.density_kg_m3 * v * v * vf.v.flat_plate_m2;
+        double a = o.shaft_angle_rad; /* forward tilt of the shaft against the flight path */
+        double lift = r.thrust_n * cos(a) + r.thrust_n / r.ct * r.ch * sin(a);
+        double prop = r.thrust_n * sin(a) - r.thrust_n / r.ct * r.ch * cos(a);
+        double tail_h = t.tail.thrust_n / t.tail.ct * t.tail.ch;
+        CHECK(fabs(lift - W) < 0.01 * W);
+        CHECK(fabs(prop - D - tail_h) < 0.01 * W);
+        /* anti-torque: tail thrust x arm = main-rotor torque (the hub is only 1 cm off the CG) */
+        double Q = r.power_w / (1500 * 3.14159265 / 30);
+        CHECK(fabs(t.tail_thrust_n * vf.v.tail_arm_m - Q) < 0.03 * Q);
+        qp_power p;
+        CHECK(!QP_IS_ERROR(qp_vehicle_power(&vf.v, &mr, &hub, &tr, &op, 8.0f, (qp_real)v, 0.0f, &h1, &h2, &fw, &p, &d)));
+        printf("  free flight %2.0f m/s: pitch %+.2f roll %+.2f deg, collective %.2f, cyclic %+.2f/%+.2f, tail %.2f deg; "
+               "%.1f W (propulsive trim %.1f W), %u iterations\n",
+               v, t.pitch_rad * 57.29578, t.roll_rad * 57.29578, t.collective_rad * 57.29578, t.cyclic_1c_rad * 57.29578,
+               t.cyclic_1s_rad * 57.29578, t.tail_collective_rad * 57.29578, t.shaft_power_w, p.shaft_w, t.iterations);
+        CHECK(fabs(t.shaft_power_w / p.shaft_w - 1) < 0.05);
+    }
+    /* bad geometry is named */
+    qp_vehicle_geometry g = vf.geom;
+    g.hub_z_m = NAN;
+    CHECK(qp_vehicle_trim_free(&vf.v, &g, &mr, &hub, &tr, &op, 8.0f, &mw, &tw, &t, &d) == QP_ERR_NONFINITE);
+    CHECK(d.field && !strcmp(d.field, "hub_z_m"));
+    op.speed_m_s = 0.5f;
+    CHECK(qp_vehicle_trim_free(&vf.v, &vf.geom, &mr, &hub, &tr, &op, 8.0f, &mw, &tw, &t, &d) == QP_ERR_RANGE);
+}
+
 /* Issue acceptance: at 8 kg in hover the schedule picks the 1250 rpm floor (as the reference
  * design's optimizer did) and saves power against 1500 rpm; a heavier vehicle at a higher
  * density altitude needs a higher rotor speed. */
@@ -129,6 +199,7 @@ int main(void)
     QT_RUN(test_vehicle_file_and_validation);
     QT_RUN(test_battery);
     QT_RUN(test_power_composition);
+    QT_RUN(test_free_flight_trim);
     QT_RUN(test_schedule);
     return qt_done();
 }
