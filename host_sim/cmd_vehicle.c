@@ -200,7 +200,13 @@ static int schedule_one(vctx *c, double mass, double speed, double dalt, double 
     double R = c->mr.radius_m, area = PI * R * R, w = mass * G0;
     double best_p = INFINITY, best_rpm = NAN, lo_feasible = NAN, hi_feasible = NAN;
     const char *lower_reason = NULL, *upper_reason = NULL;
-    for (double rpm = v->rpm_min; rpm <= v->rpm_max + 1e-9; rpm += step) {
+    /* candidates: the sweep, plus the nominal speed when the sweep steps over it (a coarse
+     * --rpm-step must never recommend more power than the nominal speed needs) */
+    int n_sweep = (int)floor((v->rpm_max - v->rpm_min) / step + 1e-9) + 1;
+    double off = fmod(v->rpm_nominal - v->rpm_min, step);
+    bool add_nominal = off > 1e-6 && step - off > 1e-6;
+    for (int ic = 0; ic < n_sweep + (add_nominal ? 1 : 0); ic++) {
+        double rpm = ic < n_sweep ? v->rpm_min + step * ic : v->rpm_nominal;
         double vt = rpm * PI / 30 * R;
         double ct_s = v->load_factor * w * v->download_factor / (air.density_kg_m3 * area * vt * vt) / c->mr.sigma_e;
         double mtip = (vt + speed) / air.speed_of_sound_m_s;
@@ -229,8 +235,8 @@ static int schedule_one(vctx *c, double mass, double speed, double dalt, double 
         /* a stalled rotor, or a trim that did not converge (e.g. the tail rotor's retreating
          * blade stalling at low rotor speed and high airspeed), is not a candidate */
         if (QP_IS_ERROR(st) || (st & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED))) continue;
-        if (isnan(lo_feasible)) lo_feasible = rpm;
-        hi_feasible = rpm;
+        lo_feasible = isnan(lo_feasible) ? rpm : fmin(lo_feasible, rpm);
+        hi_feasible = isnan(hi_feasible) ? rpm : fmax(hi_feasible, rpm);
         if (p.electrical_w < best_p) {
             best_p = p.electrical_w;
             best_rpm = rpm;

@@ -192,6 +192,15 @@ static void test_schedule(void)
     CHECK(schedule_condition(VEH, 12.0, 0.0, 3000.0, 10.0, &h) == 0);
     printf("  12 kg, 3000 m: %.0f rpm (%s), %.1f W\n", h.rpm, h.binding, h.power_w);
     CHECK(h.rpm > 1300);
+    /* a coarse rpm step that skips the nominal speed still never recommends more power than it */
+    sched_result c;
+    CHECK(schedule_condition(VEH, 12.0, 25.0, 3000.0, 200.0, &c) == 0);
+    CHECK(c.power_w <= c.power_nominal_w + 0.5);
+    /* forward flight: the schedule's airspeed axis rests on trimmed forward-flight points */
+    sched_result f;
+    CHECK(schedule_condition(VEH, 8.0, 15.0, 0.0, 10.0, &f) == 0);
+    printf("  8 kg, 15 m/s: %.0f rpm (%s), %.1f W against %.1f W at 1500 rpm\n", f.rpm, f.binding, f.power_w, f.power_nominal_w);
+    CHECK(f.rpm >= 1250 && f.rpm <= 1800 && f.power_w <= f.power_nominal_w + 0.5);
 }
 
 int main(void)
