@@ -88,6 +88,8 @@ run: $(BUILD)/qoptr
 	@$(BUILD)/qoptr hover --rotor host_sim/rotors/baseline_700.ini --sweep-thrust-n 30:150:7 --plot $(BUILD)/baseline_offdesign.svg
 	@echo "== Forward flight, teetering soft in-plane hub, assumed 0.04 m^2 flat plate: power required"
 	@$(BUILD)/qoptr forward --rotor host_sim/rotors/baseline_700.ini --sweep-speed-mps 0:25:6 --thrust-n 82.42 --flat-plate-m2 0.04
+	@echo "== The whole 8 kg helicopter in level flight at 12 m/s (free-flight trim: attitude, tail rotor)"
+	@$(BUILD)/qoptr forward --trim vehicle --vehicle host_sim/vehicles/responder_700.ini --speed-mps 12
 	@echo "(plots: $(BUILD)/naca0012_polar.svg, $(BUILD)/baseline_radial.svg, $(BUILD)/baseline_offdesign.svg)"
 
 # Wall-clock figures, then deterministic instruction counts of single calls (callgrind).
