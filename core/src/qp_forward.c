@@ -1,6 +1,7 @@
 /* Forward flight: blade element theory in azimuth with rigid flap/lag blade dynamics. */
 #include "qp_forward.h"
 #include "qp_math.h"
+#include "qp_root.h"
 
 #include <string.h>
 
@@ -320,34 +321,10 @@ static void revolution(fctx *c, const qp_real *x0, qp_real *x1, bool rec)
     for (unsigned j = 0; j < ns; j++) x1[j] = x[j];
 }
 
-/* Dense solve for the Newton steps of the trim and the periodic state (n <= 7, partial pivoting). */
+/* Dense solve for the Newton steps of the trim and the periodic state (n <= 7). */
 static bool solve_dense(unsigned n, qp_real a[MAX_STATE + 1][MAX_STATE + 1], qp_real *b)
 {
-    for (unsigned col = 0; col < n; col++) {
-        unsigned piv = col;
-        for (unsigned r = col + 1; r < n; r++)
-            if (qp_fabs(a[r][col]) > qp_fabs(a[piv][col])) piv = r;
-        if (qp_fabs(a[piv][col]) < QP_C(1e-20)) return false;
-        for (unsigned k = 0; k < n; k++) {
-            qp_real t = a[col][k];
-            a[col][k] = a[piv][k];
-            a[piv][k] = t;
-        }
-        qp_real t = b[col];
-        b[col] = b[piv];
-        b[piv] = t;
-        for (unsigned r = col + 1; r < n; r++) {
-            qp_real f = a[r][col] / a[col][col];
-            for (unsigned k = col; k < n; k++) a[r][k] -= f * a[col][k];
-            b[r] -= f * b[col];
-        }
-    }
-    for (int r = (int)n - 1; r >= 0; r--) {
-        qp_real acc = b[r];
-        for (unsigned k = (unsigned)r + 1; k < n; k++) acc -= a[r][k] * b[k];
-        b[r] = acc / a[r][r];
-    }
-    return true;
+    return qp_solve_dense(n, &a[0][0], MAX_STATE + 1, b);
 }
 
 /* Mangler-Squire coefficients at radius r for the mix w1 type I + (1 - w1) type III:
@@ -715,7 +692,7 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             if (ls == 3) break;
         }
         {
-            qp_real gt = QP_C(0.0), gn[MAX_STATE + 1], dz[MAX_STATE + 1], dzz = QP_C(0.0);
+            qp_real gt = QP_C(0.0), gn[MAX_STATE + 1];
             for (unsigned j = 0; j < ns; j++) {
                 gn[j] = x1[j] - zt[j];
                 gt = qp_max(gt, qp_fabs(gn[j]));
@@ -724,18 +701,8 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             gt += QP_C(10.0) * qp_fabs(gm);
             fresh = reuse && !(qp_finite(gt) && gt < gnorm);
             /* Broyden's update of the kept Jacobian with the step just taken */
-            for (unsigned j = 0; j < nz; j++) {
-                dz[j] = zt[j] - z[j];
-                dzz += dz[j] * dz[j];
-            }
-            if (!fresh && dzz > QP_C(0.0) && qp_finite(gt)) {
-                for (unsigned m = 0; m < nz; m++) {
-                    qp_real jd = QP_C(0.0);
-                    for (unsigned j = 0; j < nz; j++) jd += ws->jac[m][j] * dz[j];
-                    qp_real u = (gn[m] - g[m] - jd) / dzz;
-                    for (unsigned j = 0; j < nz; j++) ws->jac[m][j] += u * dz[j];
-                }
-            }
+            if (!fresh && qp_finite(gt))
+                qp_broyden_update(nz, &ws->jac[0][0], (unsigned)(sizeof ws->jac[0] / sizeof ws->jac[0][0]), zt, z, gn, g);
             if (fresh) {
                 /* keep z; the next iteration evaluates there again with a fresh Jacobian */
                 ws->jac_n = 0;
@@ -877,19 +844,8 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
         }
         qp_real nrm = qp_fabs(res[0]) / tol_ct + qp_fabs(res[1]) / tol_b + qp_fabs(res[2]) / tol_b;
         if (have_j && !first) {
-            qp_real du[3], duu = QP_C(0.0);
-            for (unsigned j = 0; j < nu; j++) {
-                du[j] = *u[j] - u_prev[j];
-                duu += du[j] * du[j];
-            }
-            if (duu > QP_C(0.0)) {
-                for (unsigned m = 0; m < nu; m++) {
-                    qp_real jd = QP_C(0.0);
-                    for (unsigned j = 0; j < nu; j++) jd += J[m][j] * du[j];
-                    qp_real w = (res[m] - res_prev[m] - jd) / duu;
-                    for (unsigned j = 0; j < nu; j++) J[m][j] += w * du[j];
-                }
-            }
+            qp_real un[3] = {*u[0], *u[1], *u[2]};
+            qp_broyden_update(nu, &J[0][0], MAX_STATE + 1, un, u_prev, res, res_prev);
             if (!(nrm < QP_C(0.5) * nrm_prev) || !qp_finite(nrm)) have_j = false;
         }
         /* finite-difference Jacobian of the residuals in the controls (warm-started solves); a

@@ -74,3 +74,50 @@ qp_status qp_root_brent(qp_root_fn fn, void *ctx, qp_real a, qp_real fa, qp_real
     *evals = n;
     return st;
 }
+
+bool qp_solve_dense(unsigned n, qp_real *a, unsigned stride, qp_real *b)
+{
+    for (unsigned col = 0; col < n; col++) {
+        unsigned piv = col;
+        for (unsigned r = col + 1; r < n; r++)
+            if (qp_fabs(a[r * stride + col]) > qp_fabs(a[piv * stride + col])) piv = r;
+        if (!(qp_fabs(a[piv * stride + col]) > QP_C(1e-20))) return false;
+        for (unsigned k = 0; k < n; k++) {
+            qp_real t = a[col * stride + k];
+            a[col * stride + k] = a[piv * stride + k];
+            a[piv * stride + k] = t;
+        }
+        qp_real t = b[col];
+        b[col] = b[piv];
+        b[piv] = t;
+        for (unsigned r = col + 1; r < n; r++) {
+            qp_real f = a[r * stride + col] / a[col * stride + col];
+            for (unsigned k = col; k < n; k++) a[r * stride + k] -= f * a[col * stride + k];
+            b[r] -= f * b[col];
+        }
+    }
+    for (int r = (int)n - 1; r >= 0; r--) {
+        qp_real acc = b[r];
+        for (unsigned k = (unsigned)r + 1; k < n; k++) acc -= a[(unsigned)r * stride + k] * b[k];
+        b[r] = acc / a[(unsigned)r * stride + (unsigned)r];
+    }
+    return true;
+}
+
+void qp_broyden_update(unsigned n, qp_real *j, unsigned stride, const qp_real *x_new, const qp_real *x_old,
+                       const qp_real *f_new, const qp_real *f_old)
+{
+    qp_real dx[8], dxx = QP_C(0.0);
+    if (n > 8) return;
+    for (unsigned k = 0; k < n; k++) {
+        dx[k] = x_new[k] - x_old[k];
+        dxx += dx[k] * dx[k];
+    }
+    if (!(dxx > QP_C(0.0))) return;
+    for (unsigned r = 0; r < n; r++) {
+        qp_real jd = QP_C(0.0);
+        for (unsigned k = 0; k < n; k++) jd += j[r * stride + k] * dx[k];
+        qp_real w = (f_new[r] - f_old[r] - jd) / dxx;
+        for (unsigned k = 0; k < n; k++) j[r * stride + k] += w * dx[k];
+    }
+}

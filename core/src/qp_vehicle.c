@@ -1,6 +1,7 @@
 /* Vehicle power required (main rotor, tail rotor, drivetrain) and battery energy. */
 #include "qp_vehicle.h"
 #include "qp_math.h"
+#include "qp_root.h"
 
 #include <string.h>
 
@@ -281,35 +282,6 @@ static qp_real vt_norm(const qp_real *r)
     return qp_finite(n) ? n : QP_HUGE;
 }
 
-/* Dense solve with partial pivoting (6 x 6). */
-static bool vt_solve(qp_real a[VT_N][VT_N], qp_real *b)
-{
-    for (unsigned col = 0; col < VT_N; col++) {
-        unsigned piv = col;
-        for (unsigned r = col + 1; r < VT_N; r++)
-            if (qp_fabs(a[r][col]) > qp_fabs(a[piv][col])) piv = r;
-        if (!(qp_fabs(a[piv][col]) > QP_C(1e-12))) return false;
-        for (unsigned k = 0; k < VT_N; k++) {
-            qp_real tmp = a[col][k];
-            a[col][k] = a[piv][k];
-            a[piv][k] = tmp;
-        }
-        qp_real tmp = b[col];
-        b[col] = b[piv];
-        b[piv] = tmp;
-        for (unsigned r = col + 1; r < VT_N; r++) {
-            qp_real f = a[r][col] / a[col][col];
-            for (unsigned k = col; k < VT_N; k++) a[r][k] -= f * a[col][k];
-            b[r] -= f * b[col];
-        }
-    }
-    for (int r = VT_N - 1; r >= 0; r--) {
-        qp_real acc = b[r];
-        for (unsigned k = (unsigned)r + 1; k < VT_N; k++) acc -= a[r][k] * b[k];
-        b[r] = acc / a[r][r];
-    }
-    return true;
-}
 
 qp_status qp_vehicle_trim_free(const qp_vehicle_def *v, const qp_vehicle_geometry *g, const qp_rotor *mr, const qp_hub *hub,
                                const qp_rotor *tr, const qp_forward_op *op, qp_real mass_kg, qp_forward_ws *mws,
@@ -382,18 +354,7 @@ qp_status qp_vehicle_trim_free(const qp_vehicle_def *v, const qp_vehicle_geometr
         }
         if (have_j) {
             /* Broyden update with the last step; a fresh Jacobian when it did not halve the residual */
-            qp_real du[VT_N], duu = QP_C(0.0);
-            for (unsigned j = 0; j < VT_N; j++) {
-                du[j] = u[j] - u_prev[j];
-                duu += du[j] * du[j];
-            }
-            if (duu > QP_C(0.0))
-                for (unsigned r = 0; r < VT_N; r++) {
-                    qp_real jd = QP_C(0.0);
-                    for (unsigned j = 0; j < VT_N; j++) jd += J[r][j] * du[j];
-                    qp_real wgt = (res[r] - res_prev[r] - jd) / duu;
-                    for (unsigned j = 0; j < VT_N; j++) J[r][j] += wgt * du[j];
-                }
+            qp_broyden_update(VT_N, &J[0][0], VT_N, u, u_prev, res, res_prev);
             if (!(nrm < QP_C(0.5) * nrm_prev)) have_j = false;
         }
         if (!have_j) {
@@ -429,7 +390,7 @@ qp_status qp_vehicle_trim_free(const qp_vehicle_def *v, const qp_vehicle_geometr
             for (unsigned j = 0; j < VT_N; j++) a[r][j] = J[r][j];
         }
         nrm_prev = nrm;
-        if (!vt_solve(a, dx)) break;
+        if (!qp_solve_dense(VT_N, &a[0][0], VT_N, dx)) break;
         for (unsigned j = 0; j < VT_N; j++) u[j] += qp_clamp(dx[j], QP_C(-3.0) * QP_DEG, QP_C(3.0) * QP_DEG);
         if (qp_fabs(u[0]) > QP_C(0.6) || qp_fabs(u[1]) > QP_C(0.6) || qp_fabs(u[2]) > QP_C(0.7) || qp_fabs(u[5]) > QP_C(0.7))
             break; /* left the physical range: report the best state so far as not converged */

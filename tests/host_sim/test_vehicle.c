@@ -53,14 +53,16 @@ static void test_battery(void)
     CHECK(qp_battery_usable_energy(&v, 1.0f, -1.0f, &e2) == QP_ERR_RANGE);
 }
 
-static void test_power_composition(void)
+/* The responder: its file, both rotors and the main hub, and a forward-flight operating state at
+ * 1500 rpm (Drees inflow) with n_azimuth steps. */
+static vehicle_file vf;
+static qp_rotor mr, tr;
+static qp_hub hub;
+static qp_forward_op responder(int n_azimuth)
 {
-    static vehicle_file vf;
     char err[300];
-    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
-    qp_rotor mr, tr;
-    qp_hub hub;
     qp_diag d = {0};
+    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
     CHECK(qp_rotor_init(&vf.main.def, &mr, &d) == QP_OK && qp_rotor_init(&vf.tail, &tr, &d) == QP_OK);
     CHECK(qp_hub_init(&vf.main.hub, &mr, &hub, &d) == QP_OK);
     qp_forward_op op;
@@ -69,7 +71,14 @@ static void test_power_composition(void)
     op.air = vf.main.op.air;
     op.tip_loss = true;
     op.inflow = QP_INFLOW_DREES;
-    op.n_azimuth = 36;
+    op.n_azimuth = (uint8_t)n_azimuth;
+    return op;
+}
+
+static void test_power_composition(void)
+{
+    qp_forward_op op = responder(36);
+    qp_diag d = {0};
     qp_hover_ws h1, h2;
     qp_forward_ws fw;
     CHECK(qp_hover_ws_reset(&h1) == QP_OK && qp_hover_ws_reset(&h2) == QP_OK && qp_forward_ws_reset(&fw) == QP_OK);
@@ -113,21 +122,8 @@ static void test_power_composition(void)
  * and the vertical); the anti-torque balance; power close to the simpler propulsive trim. */
 static void test_free_flight_trim(void)
 {
-    static vehicle_file vf;
-    char err[300];
-    CHECK(vehicle_file_load(VEH, &vf, err, sizeof err) == 0);
-    qp_rotor mr, tr;
-    qp_hub hub;
+    qp_forward_op op = responder(24);
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&vf.main.def, &mr, &d) == QP_OK && qp_rotor_init(&vf.tail, &tr, &d) == QP_OK);
-    CHECK(qp_hub_init(&vf.main.hub, &mr, &hub, &d) == QP_OK);
-    qp_forward_op op;
-    memset(&op, 0, sizeof op);
-    op.rotor_speed_rpm = 1500;
-    op.air = vf.main.op.air;
-    op.tip_loss = true;
-    op.inflow = QP_INFLOW_DREES;
-    op.n_azimuth = 24;
     op.collective_rad = (qp_real)(5 * 3.14159265 / 180);
     qp_forward_ws mw, tw, fw;
     qp_hover_ws h1, h2;
