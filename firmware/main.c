@@ -10,10 +10,7 @@
 
 #include <string.h>
 
-static qp_rotor_def main_def, tail_def;
-static qp_rotor main_rotor, tail_rotor;
-static qp_vehicle_def vehicle;
-static qp_est_config cfg;
+static qp_responder_700 vehicle;
 static qp_app app;
 
 #ifdef QP_FW_TEST
@@ -48,20 +45,15 @@ int main(void)
 #ifdef QP_FW_TEST
     qp_board_semihost_write("qoptr firmware test image: started\n");
 #endif
-    qp_diag d;
-    if (qp_responder_700_defs(&main_def, &tail_def, &vehicle) != QP_OK || qp_rotor_init(&main_def, &main_rotor, &d) != QP_OK ||
-        qp_rotor_init(&tail_def, &tail_rotor, &d) != QP_OK) {
+    /* step budget: 10 ms of the 100 ms period (counted as overruns) */
+    if (qp_responder_700_app(&vehicle, &app, qp_board_hal(), QP_BOARD_CPU_HZ / 100u) != QP_OK) {
         qp_board_semihost_write("qoptr: configuration invalid\n");
         qp_board_semihost_exit(3);
     }
-    qp_responder_700_est_config(&cfg, &vehicle, &main_rotor, &tail_rotor);
-    /* step budget: 10 ms of the 100 ms period (counted as overruns) */
-    if (qp_app_init(&app, qp_board_hal(), &cfg, QP_BOARD_CPU_HZ / 100u) != QP_OK) qp_board_semihost_exit(4);
-    app.schedule = &qp_schedule_responder_700;
-    qp_responder_700_governor(&app.governor, &vehicle);
 #ifdef QP_FW_TEST
     app.sensor_clock = true;
     const qp_hal_ops *h = qp_board_hal();
+    qp_diag d;
     {
         /* one trimmed hover solve of the main rotor, cold and then warm (82.42 N, 1500 rpm) */
         qp_hover_op hop;
@@ -73,9 +65,9 @@ int main(void)
         qp_hover_result r;
         if (qp_hover_ws_reset(&ws) != QP_OK) qp_board_semihost_exit(5);
         uint32_t c0 = h->cycles(h->ctx);
-        qp_status s1 = qp_hover_trim(&main_rotor, &hop, 82.42f, &ws, &r, NULL, &d);
+        qp_status s1 = qp_hover_trim(&vehicle.main_rotor, &hop, 82.42f, &ws, &r, NULL, &d);
         uint32_t c1 = h->cycles(h->ctx);
-        qp_status s2 = qp_hover_trim(&main_rotor, &hop, 83.5f, &ws, &r, NULL, &d);
+        qp_status s2 = qp_hover_trim(&vehicle.main_rotor, &hop, 83.5f, &ws, &r, NULL, &d);
         uint32_t c2 = h->cycles(h->ctx);
         if (QP_IS_ERROR(s1) || QP_IS_ERROR(s2)) qp_board_semihost_exit(6);
         report("hover_trim_cold_cycles", c1 - c0);

@@ -91,3 +91,18 @@ void qp_responder_700_governor(qp_governor_config *g, const qp_vehicle_def *v)
     g->min_rpm = v->rpm_min;
     g->max_rpm = v->rpm_max;
 }
+
+qp_status qp_responder_700_app(qp_responder_700 *r, qp_app *app, const qp_hal_ops *hal, uint32_t step_budget_cycles)
+{
+    qp_diag d;
+    qp_status s = qp_responder_700_defs(&r->main_def, &r->tail_def, &r->vehicle);
+    if (s == QP_OK) s = qp_rotor_init(&r->main_def, &r->main_rotor, &d);
+    if (s == QP_OK) s = qp_rotor_init(&r->tail_def, &r->tail_rotor, &d);
+    if (s != QP_OK) return s;
+    qp_responder_700_est_config(&r->cfg, &r->vehicle, &r->main_rotor, &r->tail_rotor);
+    s = (qp_status)qp_app_init(app, hal, &r->cfg, step_budget_cycles);
+    if (s != QP_OK) return s;
+    app->schedule = &qp_schedule_responder_700;
+    qp_responder_700_governor(&app->governor, &r->vehicle);
+    return QP_OK;
+}

@@ -4,6 +4,7 @@
 
 #include "qp_estimator.h"
 
+#include "qp_app.h"
 #include "qp_governor.h"
 
 extern const qp_perf_map qp_map_responder_700;
@@ -12,5 +13,19 @@ extern const qp_schedule_table qp_schedule_responder_700;
 void qp_responder_700_governor(qp_governor_config *g, const qp_vehicle_def *v);
 QP_MUST_CHECK qp_status qp_responder_700_defs(qp_rotor_def *main, qp_rotor_def *tail, qp_vehicle_def *v);
 void qp_responder_700_est_config(qp_est_config *c, const qp_vehicle_def *v, const qp_rotor *mr, const qp_rotor *tr);
+
+/* Everything the responder's application keeps besides the application itself. */
+typedef struct {
+    qp_rotor_def main_def, tail_def;
+    qp_rotor main_rotor, tail_rotor;
+    qp_vehicle_def vehicle;
+    qp_est_config cfg;
+} qp_responder_700;
+
+/* Build the vehicle, its rotors and the estimator configuration in *r, then initialise the
+ * application on hal with the responder's schedule and governor (step budget in cycles, 0: none).
+ * Returns QP_OK, the vehicle's or rotors' error, or the estimator's init error. */
+QP_MUST_CHECK qp_status qp_responder_700_app(qp_responder_700 *r, qp_app *app, const qp_hal_ops *hal,
+                                             uint32_t step_budget_cycles);
 
 #endif

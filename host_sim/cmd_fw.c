@@ -108,21 +108,12 @@ int cmd_fw_replay(int argc, char **argv)
     static uint8_t buf[4 << 20], obuf[4 << 20];
     size_t n = fread(buf, 1, sizeof buf, f);
     fclose(f);
-    static qp_rotor_def md, td;
-    static qp_rotor mr, tr;
-    static qp_vehicle_def v;
-    static qp_est_config cfg;
+    static qp_responder_700 veh;
     static qp_app app;
-    qp_diag d;
-    if (qp_responder_700_defs(&md, &td, &v) != QP_OK || qp_rotor_init(&md, &mr, &d) != QP_OK || qp_rotor_init(&td, &tr, &d) != QP_OK)
-        return 1;
-    qp_responder_700_est_config(&cfg, &v, &mr, &tr);
     qp_host_hal h = {buf, n, 0, 64, obuf, 0, sizeof obuf, 0, NULL};
     qp_hal_ops ops;
     qp_host_hal_ops(&h, &ops);
-    if (qp_app_init(&app, &ops, &cfg, 0) != QP_OK) return 1;
-    app.schedule = &qp_schedule_responder_700;
-    qp_responder_700_governor(&app.governor, &v);
+    if (qp_responder_700_app(&veh, &app, &ops, 0) != QP_OK) return 1;
     app.sensor_clock = true;
     while (h.in_pos < h.in_len) qp_app_poll(&app);
     FILE *o = fopen(out, "wb");

@@ -50,21 +50,12 @@ static size_t run_app(const char *opts, qp_app *app)
     static uint8_t buf[1 << 20];
     size_t n = fread(buf, 1, sizeof buf, f);
     fclose(f);
-    static qp_rotor_def md, td;
-    static qp_rotor mr, tr;
-    static qp_vehicle_def v;
-    static qp_est_config cfg;
-    qp_diag d;
-    CHECK(qp_responder_700_defs(&md, &td, &v) == QP_OK);
-    CHECK(qp_rotor_init(&md, &mr, &d) == QP_OK && qp_rotor_init(&td, &tr, &d) == QP_OK);
-    qp_responder_700_est_config(&cfg, &v, &mr, &tr);
+    static qp_responder_700 veh;
     qp_host_hal h = {buf, n, 0, 17, out_buf, 0, sizeof out_buf, 0, NULL};
     qp_hal_ops ops;
     qp_host_hal_ops(&h, &ops);
-    CHECK(qp_app_init(app, &ops, &cfg, 0) == QP_OK);
+    CHECK(qp_responder_700_app(&veh, app, &ops, 0) == QP_OK);
     app->sensor_clock = true;
-    app->schedule = &qp_schedule_responder_700;
-    qp_responder_700_governor(&app->governor, &v);
     while (h.in_pos < h.in_len) qp_app_poll(app);
     return h.out_len;
 }
