@@ -50,10 +50,13 @@ QP_MUST_CHECK qp_status qp_vehicle_validate(const qp_vehicle_def *v, qp_diag *di
  * BEMT. Forward flight: main rotor trimmed by the forward-flight module to carry the weight and
  * the fuselage drag (tip-path plane tilted by atan(D/W)). Tail rotor: trimmed to the anti-torque
  * thrust Q / arm, in hover by BEMT, in forward flight by the forward-flight module as an edgewise
- * rotor (QP_TRIM_COLLECTIVE, teetering stiff hub of tail_blade_mass_kg, cold each call).
+ * rotor (QP_TRIM_COLLECTIVE, teetering stiff hub of tail_blade_mass_kg, cold each call); where that
+ * trim finds no solution (tail blade stall) the tail is trimmed as a hovering rotor and the status
+ * carries QP_WARN_MODEL_RANGE.
  * Electrical power = shaft / (gearbox motor ESC) + avionics.
  * @param fws may be NULL for hover-only use; hws is required.
- * @return warnings of the solves (QP_WARN_STALL when the weight cannot be carried); errors as
+ * @return warnings of the solves (QP_WARN_STALL when the weight cannot be carried,
+ *         QP_WARN_MODEL_RANGE for the hover-tail fallback); errors as
  *         the solvers, QP_ERR_RANGE (diag) for a mass or speed outside the vehicle's range.
  */
 QP_MUST_CHECK qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *main_rotor,

@@ -200,7 +200,8 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         } else if (rec) {
             c->st |= s;
         }
-        qp_real sph = qp_sin(phi), cph = qp_cos(phi);
+        /* sin and cos of phi = atan2(U_P, U_T) without trigonometry */
+        qp_real sph = u > QP_C(0.0) ? up / u : QP_C(0.0), cph = u > QP_C(0.0) ? ut / u : QP_C(1.0);
         qp_real cx = co.cl * sph + co.cd * cph, czz = (co.cl * cph - co.cd * sph) * c->ftip[i];
         qp_real cfx = cz * cb * cx - sb * sz * czz;
         qp_real cfr = -sz * cb * cx - sb * cz * czz;

@@ -187,22 +187,29 @@ qp_status qp_vehicle_power(const qp_vehicle_def *v, const qp_rotor *mr, const qp
      * as the main rotor does. */
     qp_real q = p.main_shaft_w / omega;
     p.tail_thrust_n = qp_max(q / v->tail_arm_m, QP_C(0.01));
-    qp_status ts;
-    if (speed < QP_C(1.0) || fws == NULL || hub == NULL) {
+    qp_status ts = QP_WARN_NOT_CONVERGED;
+    bool edgewise = !(speed < QP_C(1.0) || fws == NULL || hub == NULL);
+    if (edgewise) {
+        ts = tail_forward(v, tr, opt, speed, p.tail_thrust_n, &p.tail_shaft_w, d);
+        if (QP_IS_ERROR(ts)) return ts;
+    }
+    if (ts & QP_WARN_NOT_CONVERGED) {
+        /* hover, or an edgewise tail trim that found no solution (the tail blades stall first at
+         * low rotor speed, low density and walking pace): the tail as a hovering rotor by BEMT,
+         * which in forward flight overstates its power (no translational lift), said by
+         * QP_WARN_MODEL_RANGE */
         hop.rotor_speed_rpm = opt->rotor_speed_rpm * v->tail_gear_ratio;
         hop.climb_speed_m_s = QP_C(0.0);
         qp_hover_result th;
         ts = qp_hover_trim(tr, &hop, p.tail_thrust_n, tws, &th, NULL, d);
         if (QP_IS_ERROR(ts)) return ts;
+        if (edgewise) ts |= QP_WARN_MODEL_RANGE;
         p.tail_shaft_w = th.power_w;
         p.evaluations += th.evaluations;
-    } else {
-        ts = tail_forward(v, tr, opt, speed, p.tail_thrust_n, &p.tail_shaft_w, d);
-        if (QP_IS_ERROR(ts)) return ts;
     }
     p.shaft_w = p.main_shaft_w + p.tail_shaft_w;
     p.electrical_w = p.shaft_w / (v->eff_gearbox * v->eff_motor * v->eff_esc) + v->avionics_w;
-    p.status = st | (ts & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED));
+    p.status = st | (ts & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED | QP_WARN_MODEL_RANGE));
     if (!qp_finite(p.electrical_w)) return fail(d, "solution", QP_ERR_NO_SOLUTION);
     *out = p;
     return p.status;
