@@ -304,6 +304,15 @@ int cmd_forward(int argc, char **argv)
         fprintf(stderr, "qoptr: --rotor: %s: invalid %s\n", path, d.field ? d.field : "rotor");
         return CLI_USAGE;
     }
+    if (!has_c && has_t) {
+        /* start the trim from the hover trim's collective at the same thrust (6 deg if that fails) */
+        qp_hover_op hop = rf.op;
+        hop.rotor_speed_rpm = op.rotor_speed_rpm;
+        qp_hover_ws hw;
+        qp_hover_result hr;
+        if (qp_hover_ws_reset(&hw) == QP_OK && !QP_IS_ERROR(qp_hover_trim(&rot, &hop, (qp_real)thrust, &hw, &hr, NULL, &d)))
+            op.collective_rad = hr.collective_rad;
+    }
     qp_forward_ws ws;
     if (qp_forward_ws_reset(&ws) != QP_OK) return 1;
     qp_forward_result r;
