@@ -778,6 +778,21 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
 }
 
 /* ---- trim ------------------------------------------------------------------------------------ */
+/* Trim residuals of a solution at controls o: CT - target, then for a thrust trim the tip-path
+ * plane angle error, for a wind-tunnel trim the one-per-rev flapping (unused entries zero). */
+static void trim_residuals(qp_trim_mode mode, const qp_forward_op *o, const qp_forward_result *r, qp_real ct_t,
+                           qp_real alpha_tpp_rad, qp_real res[3])
+{
+    res[0] = r->ct - ct_t;
+    res[1] = res[2] = QP_C(0.0);
+    if (mode == QP_TRIM_THRUST) {
+        res[1] = o->shaft_angle_rad + r->beta_1c_rad - alpha_tpp_rad;
+    } else if (mode == QP_TRIM_WINDTUNNEL) {
+        res[1] = r->beta_1c_rad;
+        res[2] = r->beta_1s_rad;
+    }
+}
+
 qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_op *op, qp_trim_mode mode,
                           qp_real thrust_n, qp_real alpha_tpp_rad, qp_forward_ws *ws, qp_forward_result *out,
                           qp_diag *diag)
@@ -824,16 +839,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
         n_revs += r.revolutions;
         best_st = s;
         qp_real res[3];
-        res[0] = r.ct - ct_t;
-        if (mode == QP_TRIM_COLLECTIVE) {
-            res[1] = res[2] = QP_C(0.0);
-        } else if (mode == QP_TRIM_THRUST) {
-            res[1] = o.shaft_angle_rad + r.beta_1c_rad - alpha_tpp_rad;
-            res[2] = QP_C(0.0);
-        } else {
-            res[1] = r.beta_1c_rad;
-            res[2] = r.beta_1s_rad;
-        }
+        trim_residuals(mode, &o, &r, ct_t, alpha_tpp_rad, res);
         bool ok = qp_fabs(res[0]) < tol_ct && qp_fabs(res[1]) < tol_b && qp_fabs(res[2]) < tol_b;
         if (ok) {
             r.trim_iterations = (uint16_t)it;
@@ -864,16 +870,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
                 n_solves++;
                 n_revs += rp.revolutions;
                 qp_real rr[3];
-                rr[0] = rp.ct - ct_t;
-                if (mode == QP_TRIM_COLLECTIVE) {
-                    rr[1] = rr[2] = QP_C(0.0);
-                } else if (mode == QP_TRIM_THRUST) {
-                    rr[1] = p.shaft_angle_rad + rp.beta_1c_rad - alpha_tpp_rad;
-                    rr[2] = QP_C(0.0);
-                } else {
-                    rr[1] = rp.beta_1c_rad;
-                    rr[2] = rp.beta_1s_rad;
-                }
+                trim_residuals(mode, &p, &rp, ct_t, alpha_tpp_rad, rr);
                 for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
                 if (j == nu - 1) have_j = true;
             }

@@ -164,6 +164,22 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
     return st | (annulus_at(a, r) & ~QP_WARN_NOT_CONVERGED);
 }
 
+/* Linear blade element momentum theory for one annulus (lift slope LIN_LIFT_SLOPE, F = 1):
+ * lambda = sqrt(b^2 + sigma a theta r / 8) - b with b = sigma a / 16 - lc / 2, and its
+ * sensitivity to the climb ratio dlambda/dlc = (1 - b / sqrt(...)) / 2. Starting points only
+ * (the cold guess, the warm guess after a climb-rate change); false where it has no root. */
+#define LIN_LIFT_SLOPE QP_C(5.7)
+static bool linear_inflow(const annulus *a, qp_real *lambda, qp_real *dlambda_dlc)
+{
+    qp_real b = a->sigma * LIN_LIFT_SLOPE / QP_C(16.0) - QP_C(0.5) * a->lc;
+    qp_real disc = b * b + a->sigma * LIN_LIFT_SLOPE * a->theta * a->r / QP_C(8.0);
+    if (!(disc > QP_C(0.0))) return false;
+    qp_real sq = qp_sqrt(disc);
+    *lambda = sq - b;
+    *dlambda_dlc = QP_C(0.5) * (QP_C(1.0) - b / sq);
+    return true;
+}
+
 static qp_status fail(qp_diag *d, const char *field, qp_status s)
 {
     if (d) d->field = field;
@@ -246,36 +262,23 @@ static qp_status solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real col
         qp_real slope = warm ? ws->dg[i] : QP_C(0.0);
         /* Warm guess: the last phi moved by its remembered sensitivity to collective (the
          * collective is what a trim changes), so the Newton steps start close. */
-        qp_real guess = QP_C(0.0), dphi_lc = QP_C(0.0);
+        qp_real guess = QP_C(0.0), dphi_lc = QP_C(0.0), lam_lin = QP_C(0.0), dlam_dlc = QP_C(0.5);
+        bool lin_ok = (!warm || dlc != QP_C(0.0)) && linear_inflow(&a, &lam_lin, &dlam_dlc);
+        bool start = warm;
         if (warm) {
+            /* A climb-rate change moves phi too: dphi = dlambda/dlc dlc cos^2(phi) / r, with the
+             * sensitivity of linear theory (1/2 where it has no root). */
             if (dlc != QP_C(0.0)) {
-                /* A climb-rate change moves phi too; its share comes from linear blade element
-                 * momentum theory, dlambda/dlc = (1 - b / sqrt(b^2 + sigma a theta r / 8)) / 2
-                 * with b = sigma a / 16 - lc / 2, and dphi = dlambda cos^2(phi) / r. */
-                const qp_real a_lift = QP_C(5.7);
-                qp_real b = a.sigma * a_lift / QP_C(16.0) - QP_C(0.5) * lc;
-                qp_real disc = b * b + a.sigma * a_lift * qp_max(a.theta, QP_C(0.0)) * a.r / QP_C(8.0);
-                qp_real dl = disc > QP_C(0.0) ? QP_C(0.5) * (QP_C(1.0) - b / qp_sqrt(disc)) : QP_C(0.5);
                 qp_real c0 = qp_cos(ws->phi[i]);
-                dphi_lc = dl * dlc * c0 * c0 / a.r;
+                dphi_lc = dlam_dlc * dlc * c0 * c0 / a.r;
             }
             guess = ws->phi[i] + ws->dphi_dth[i] * dth + dphi_lc;
-        }
-        bool start = warm;
-        if (!warm) {
-            /* Cold guess: the closed-form inflow of linear blade element momentum theory
-             * (lift slope 5.7 per rad, F = 1), lambda = sqrt(b^2 + sigma a theta r / 8) - b with
-             * b = sigma a / 16 - lc / 2, and the residual slope -(sigma a / 2 + 8 r phi). Newton
-             * steps from it, falling back to the full bracket when it is no good. */
-            const qp_real a_lift = QP_C(5.7);
-            qp_real b = a.sigma * a_lift / QP_C(16.0) - QP_C(0.5) * lc;
-            qp_real disc = b * b + a.sigma * a_lift * a.theta * a.r / QP_C(8.0);
-            if (disc > QP_C(0.0) && a.theta > QP_C(0.0)) {
-                qp_real lam = qp_sqrt(disc) - b;
-                guess = qp_atan2(lam, a.r);
-                slope = -(QP_C(0.5) * a.sigma * a_lift + QP_C(8.0) * a.r * guess);
-                start = qp_finite(guess) && qp_finite(slope);
-            }
+        } else if (lin_ok && a.theta > QP_C(0.0)) {
+            /* Cold guess: linear theory's inflow and the residual slope -(sigma a / 2 + 8 r phi).
+             * Newton steps from it, falling back to the full bracket when it is no good. */
+            guess = qp_atan2(lam_lin, a.r);
+            slope = -(QP_C(0.5) * a.sigma * LIN_LIFT_SLOPE + QP_C(8.0) * a.r * guess);
+            start = qp_finite(guess) && qp_finite(slope);
         }
         qp_status s = solve_annulus(&a, guess, &slope, start, &phi, &n);
         next.dg[i] = slope;
