@@ -478,8 +478,6 @@ static qp_status check_op(const qp_forward_op *op, qp_diag *d)
     return QP_OK;
 }
 
-static bool cold_marched(const qp_forward_ws *ws) { return ws->warm; }
-
 /* Keep the recorded revolution's loads: they shape the next inflow (CT, moments, thrust
  * distribution) and the tip-loss angles. */
 static void keep_loads(const fctx *c, qp_forward_ws *ws, qp_real *lag, qp_real *dct)
@@ -525,53 +523,166 @@ static void update_tip_loss(fctx *c, qp_forward_ws *ws)
     }
 }
 
+/* Context of a solve: the rotor, hub and operating state (controls set by ctx_controls). */
+static qp_status ctx_init(fctx *c, const qp_rotor *rotor, const qp_hub *hub, const qp_forward_op *op, qp_diag *diag)
+{
+    if (op->speed_m_s > op->rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m)
+        return fail(diag, "speed_m_s", QP_ERR_RANGE); /* mu > 1 */
+    memset(c, 0, sizeof *c);
+    c->rot = rotor;
+    c->hub = hub;
+    c->omega = op->rotor_speed_rpm * QP_PI / QP_C(30.0);
+    c->vt = c->omega * rotor->radius_m;
+    c->rho = op->air.density_kg_m3;
+    c->n_psi = op->n_azimuth;
+    c->n_state = hub->def.kind == QP_HUB_ARTICULATED ? (hub->def.no_lag ? 2u : 4u)
+                 : hub->def.kind == QP_HUB_TEETER_SOFT ? 6u : 2u;
+    qp_real w2 = c->omega * c->omega;
+    c->nu_b2 = hub->nu_b2 + hub->def.flap_spring_nm_rad / (hub->i_b_kg_m2 * w2);
+    c->nu_bt2 = hub->nu_bt2 + (hub->i_bt_kg_m2 > QP_C(0.0) ? hub->def.flap_spring_nm_rad / (hub->i_bt_kg_m2 * w2) : QP_C(0.0));
+    if (hub->def.lag_damper_nms_rad == QP_C(0.0) && hub->nu_z2 == QP_C(0.0) && c->n_state > 2) {
+        /* no lag restoring moment at all: the lag angle is undetermined (free rotation) */
+        return fail(diag, "hub.lag_hinge_r", QP_ERR_CONFIG);
+    }
+    for (unsigned k = 0; k < c->n_psi; k++) {
+        qp_real psi = QP_C(2.0) * QP_PI * (qp_real)k / (qp_real)c->n_psi;
+        c->cos_psi[k] = qp_cos(psi);
+        c->sin_psi[k] = qp_sin(psi);
+    }
+    return QP_OK;
+}
+
+/* Controls and shaft angle of the next revolutions (op must outlive their use). */
+static void ctx_controls(fctx *c, const qp_forward_op *op)
+{
+    c->op = op;
+    c->mu_x = op->speed_m_s * qp_cos(op->shaft_angle_rad) / c->vt;
+    c->mu_z = op->speed_m_s * qp_sin(op->shaft_angle_rad) / c->vt;
+}
+
+/* A cold workspace gets a hover-like guess of the mean inflow and inflow angles; then the tip
+ * loss follows from the workspace's inflow angles. */
+static void ctx_attach(fctx *c, qp_forward_ws *ws)
+{
+    const qp_rotor *rotor = c->rot;
+    if (!ws->warm) {
+        memset(ws, 0, sizeof *ws);
+        ws->x[0] = QP_C(0.05);
+        qp_real ct_guess = QP_C(0.5) * rotor->sigma_e * QP_C(5.7) * (c->op->collective_rad / QP_C(3.0));
+        ct_guess = qp_max(ct_guess, QP_C(1e-4));
+        qp_real v = qp_sqrt(c->mu_x * c->mu_x + c->mu_z * c->mu_z);
+        ws->lambda0 = qp_sqrt(ct_guess / QP_C(2.0));
+        if (v > ws->lambda0) ws->lambda0 = ct_guess / (QP_C(2.0) * v);
+        for (unsigned i = 0; i < rotor->n; i++) ws->phi_avg[i] = (c->mu_z + ws->lambda0) / rotor->r[i];
+        ws->ms_w1 = QP_C(0.5);
+    }
+    c->ms_w1 = ws->ms_w1;
+    update_tip_loss(c, ws);
+}
+
+/* Cold start: march a few revolutions (relaxing lambda0 toward momentum) to enter the basin of
+ * the Newton iteration; the flap motion settles within them (aerodynamic damping). z holds the
+ * state and lambda0; the recorded loads go to lag and dct. */
+#define COLD_MARCH 4
+static qp_status march_cold(fctx *c, qp_forward_ws *ws, qp_real *z, qp_real *lag, qp_real *dct, qp_real *w1,
+                            unsigned *revs)
+{
+    unsigned ns = c->n_state;
+    qp_real x1[MAX_STATE], gm;
+    for (unsigned k = 0; k < COLD_MARCH; k++) {
+        qp_status s = eval_rev(c, z, z[ns], lag, k > 0 ? dct : NULL, x1, &gm, w1);
+        (*revs)++;
+        if (QP_IS_ERROR(s)) return s;
+        for (unsigned j = 0; j < ns; j++) z[j] = qp_finite(x1[j]) ? qp_clamp(x1[j], QP_C(-0.5), QP_C(0.5)) : QP_C(0.0);
+        if (qp_finite(gm)) z[ns] -= QP_C(0.5) * qp_clamp(gm, QP_C(-0.05), QP_C(0.05));
+        keep_loads(c, ws, lag, dct);
+        update_tip_loss(c, ws);
+    }
+    return QP_OK;
+}
+
+/* One-per-rev flapping of the recorded revolution by least squares on the uniform azimuth grid,
+ * (1 - e) beta(psi) ~ beta_0 + beta_long cos psi + beta_lat sin psi. */
+static void flap_fit(const fctx *c, qp_real *b0_out, qp_real *b1c_out, qp_real *b1s_out)
+{
+    qp_real b0 = QP_C(0.0), b1c = QP_C(0.0), b1s = QP_C(0.0);
+    for (unsigned k = 0; k < c->n_psi; k++) {
+        b0 += c->beta_h[k];
+        b1c += c->beta_h[k] * c->cos_psi[k];
+        b1s += c->beta_h[k] * c->sin_psi[k];
+    }
+    qp_real n = (qp_real)c->n_psi;
+    qp_real e = c->hub->def.kind == QP_HUB_ARTICULATED ? c->hub->def.flap_hinge_r : QP_C(0.0);
+    *b0_out = (QP_C(1.0) - e) * b0 / n;
+    *b1c_out = (QP_C(1.0) - e) * b1c * QP_C(2.0) / n;
+    *b1s_out = (QP_C(1.0) - e) * b1s * QP_C(2.0) / n;
+}
+
+/* Results of the recorded revolution at state z into the workspace (warm start) and out. */
+static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsigned revs, unsigned iters,
+                        qp_forward_result *out, qp_diag *diag)
+{
+    const qp_rotor *rotor = c->rot;
+    const qp_forward_op *op = c->op;
+    for (unsigned j = 0; j < c->n_state; j++) ws->x[j] = z[j];
+    ws->lambda0 = c->lambda0;
+    ws->ms_w1 = c->ms_w1;
+    ws->warm = true;
+    ws->revolutions = (uint16_t)revs;
+    for (unsigned k = 0; k < c->n_psi; k++) {
+        ws->beta_hist[k] = c->beta_h[k];
+        ws->root_moment_hist[k] = c->lag_moment_h[k];
+    }
+    qp_forward_result o;
+    memset(&o, 0, sizeof o);
+    o.mu = c->mu_x;
+    o.lambda0 = c->lambda0;
+    o.lambda = c->mu_z + c->lambda0;
+    o.chi_rad = qp_atan2(c->mu_x, o.lambda);
+    o.ct = c->ct;
+    o.ch = c->ch;
+    o.cy = c->cy;
+    o.cq = c->cq;
+    o.cp = c->cq;
+    o.cmx = c->cmx;
+    o.cmy = c->cmy;
+    qp_real area = QP_PI * rotor->radius_m * rotor->radius_m, pref = c->rho * area * c->vt * c->vt * c->vt;
+    o.power_w = o.cp * pref;
+    o.power_induced_w = c->cpi_ind * pref;
+    o.power_profile_w = c->cpo * pref;
+    o.thrust_n = o.ct * c->rho * area * c->vt * c->vt;
+    flap_fit(c, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad);
+    o.alpha_tpp_rad = op->shaft_angle_rad + o.beta_1c_rad;
+    qp_real cb = qp_cos(o.beta_1c_rad), sb = qp_sin(o.beta_1c_rad);
+    o.ct_tpp = o.ct * cb - o.ch * sb;
+    o.ch_tpp = o.ch * cb + o.ct * sb;
+    o.lag_mean_rad = c->zeta_sum;
+    o.ms_weight_type1 = op->inflow == QP_INFLOW_MANGLER_SQUIRE ? c->ms_w1 : QP_C(0.0);
+    o.revolutions = (uint16_t)revs;
+    o.inflow_iterations = (uint16_t)iters;
+    const qp_real *chk[12] = {&o.ct, &o.ch, &o.cy, &o.cq, &o.cmx, &o.cmy, &o.power_w, &o.power_induced_w,
+                              &o.power_profile_w, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad};
+    for (int i = 0; i < 12; i++)
+        if (!qp_finite(*chk[i])) {
+            ws->warm = false;
+            return fail(diag, "solution", QP_ERR_NO_SOLUTION);
+        }
+    *out = o;
+    return QP_OK;
+}
+
 qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_forward_op *op, qp_forward_ws *ws,
                            qp_forward_result *out, qp_diag *diag)
 {
     if (rotor == NULL || hub == NULL || op == NULL || ws == NULL || out == NULL) return QP_ERR_NULL;
     qp_status s = check_op(op, diag);
     if (s != QP_OK) return s;
-    if (op->speed_m_s > op->rotor_speed_rpm * QP_PI / QP_C(30.0) * rotor->radius_m)
-        return fail(diag, "speed_m_s", QP_ERR_RANGE); /* mu > 1 */
     fctx c;
-    memset(&c, 0, sizeof c);
-    c.rot = rotor;
-    c.hub = hub;
-    c.op = op;
-    c.omega = op->rotor_speed_rpm * QP_PI / QP_C(30.0);
-    c.vt = c.omega * rotor->radius_m;
-    c.rho = op->air.density_kg_m3;
-    c.mu_x = op->speed_m_s * qp_cos(op->shaft_angle_rad) / c.vt;
-    c.mu_z = op->speed_m_s * qp_sin(op->shaft_angle_rad) / c.vt;
-    c.n_psi = op->n_azimuth;
-    c.n_state = hub->def.kind == QP_HUB_ARTICULATED ? (hub->def.no_lag ? 2u : 4u)
-                : hub->def.kind == QP_HUB_TEETER_SOFT ? 6u : 2u;
-    qp_real w2 = c.omega * c.omega;
-    c.nu_b2 = hub->nu_b2 + hub->def.flap_spring_nm_rad / (hub->i_b_kg_m2 * w2);
-    c.nu_bt2 = hub->nu_bt2 + (hub->i_bt_kg_m2 > QP_C(0.0) ? hub->def.flap_spring_nm_rad / (hub->i_bt_kg_m2 * w2) : QP_C(0.0));
-    if (hub->def.lag_damper_nms_rad == QP_C(0.0) && hub->nu_z2 == QP_C(0.0) && c.n_state > 2) {
-        /* no lag restoring moment at all: the lag angle is undetermined (free rotation) */
-        return fail(diag, "hub.lag_hinge_r", QP_ERR_CONFIG);
-    }
-    for (unsigned k = 0; k < c.n_psi; k++) {
-        qp_real psi = QP_C(2.0) * QP_PI * (qp_real)k / (qp_real)c.n_psi;
-        c.cos_psi[k] = qp_cos(psi);
-        c.sin_psi[k] = qp_sin(psi);
-    }
-    if (!ws->warm) {
-        memset(ws, 0, sizeof *ws);
-        ws->x[0] = QP_C(0.05);
-        /* hover-like first guess of the mean inflow and the inflow angles */
-        qp_real ct_guess = QP_C(0.5) * rotor->sigma_e * QP_C(5.7) * (op->collective_rad / QP_C(3.0));
-        ct_guess = qp_max(ct_guess, QP_C(1e-4));
-        qp_real v = qp_sqrt(c.mu_x * c.mu_x + c.mu_z * c.mu_z);
-        ws->lambda0 = qp_sqrt(ct_guess / QP_C(2.0));
-        if (v > ws->lambda0) ws->lambda0 = ct_guess / (QP_C(2.0) * v);
-        for (unsigned i = 0; i < rotor->n; i++) ws->phi_avg[i] = (c.mu_z + ws->lambda0) / rotor->r[i];
-        ws->ms_w1 = QP_C(0.5);
-    }
-    c.ms_w1 = ws->ms_w1;
-    update_tip_loss(&c, ws);
+    s = ctx_init(&c, rotor, hub, op, diag);
+    if (s != QP_OK) return s;
+    ctx_controls(&c, op);
+    bool cold = !ws->warm;
+    ctx_attach(&c, ws);
     unsigned revs = 0, it;
     qp_status warn = QP_OK;
     /*
@@ -589,22 +700,13 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     z[ns] = ws->lambda0;
     bool have_dct = false, done = false;
     qp_real x1[MAX_STATE], g[MAX_STATE + 1], gm, gnorm = QP_C(0.0);
-    if (!cold_marched(ws)) {
-        /* cold start: march a few revolutions (relaxing lambda0 toward momentum) to enter the
-         * basin of the Newton iteration; the flap motion settles within them (aerodynamic damping) */
-        for (unsigned k = 0; k < 4; k++) {
-            s = eval_rev(&c, z, z[ns], lag, have_dct ? dct : NULL, x1, &gm, &w1);
-            revs++;
-            if (QP_IS_ERROR(s)) {
-                ws->warm = false;
-                return fail(diag, "airfoil", s);
-            }
-            for (unsigned j = 0; j < ns; j++) z[j] = qp_finite(x1[j]) ? qp_clamp(x1[j], QP_C(-0.5), QP_C(0.5)) : QP_C(0.0);
-            if (qp_finite(gm)) z[ns] -= QP_C(0.5) * qp_clamp(gm, QP_C(-0.05), QP_C(0.05));
-            keep_loads(&c, ws, lag, dct);
-            have_dct = true;
-            update_tip_loss(&c, ws);
+    if (cold) {
+        s = march_cold(&c, ws, z, lag, dct, &w1, &revs);
+        if (QP_IS_ERROR(s)) {
+            ws->warm = false;
+            return fail(diag, "airfoil", s);
         }
+        have_dct = true;
     }
     bool have_eval = false, fresh = false;
     for (it = 0; it < SHOOT_MAX + 4 && !done; it++) {
@@ -715,66 +817,8 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
         have_eval = true;
     }
     if (!done) warn |= QP_WARN_NOT_CONVERGED;
-    for (unsigned j = 0; j < ns; j++) ws->x[j] = z[j];
-    ws->lambda0 = c.lambda0;
-    ws->ms_w1 = c.ms_w1;
-    ws->warm = true;
-    ws->revolutions = (uint16_t)revs;
-    for (unsigned k = 0; k < c.n_psi; k++) {
-        ws->beta_hist[k] = c.beta_h[k];
-        ws->root_moment_hist[k] = c.lag_moment_h[k];
-    }
-    /* one-per-rev flapping by least squares on the uniform azimuth grid */
-    qp_real b0 = QP_C(0.0), b1c = QP_C(0.0), b1s = QP_C(0.0);
-    for (unsigned k = 0; k < c.n_psi; k++) {
-        b0 += c.beta_h[k];
-        b1c += c.beta_h[k] * c.cos_psi[k];
-        b1s += c.beta_h[k] * c.sin_psi[k];
-    }
-    qp_real n = (qp_real)c.n_psi;
-    b0 /= n;
-    b1c *= QP_C(2.0) / n;
-    b1s *= QP_C(2.0) / n;
-    qp_real e = hub->def.kind == QP_HUB_ARTICULATED ? hub->def.flap_hinge_r : QP_C(0.0);
-    qp_forward_result o;
-    memset(&o, 0, sizeof o);
-    o.mu = c.mu_x;
-    o.lambda0 = c.lambda0;
-    o.lambda = c.mu_z + c.lambda0;
-    o.chi_rad = qp_atan2(c.mu_x, o.lambda);
-    o.ct = c.ct;
-    o.ch = c.ch;
-    o.cy = c.cy;
-    o.cq = c.cq;
-    o.cp = c.cq;
-    o.cmx = c.cmx;
-    o.cmy = c.cmy;
-    qp_real area = QP_PI * rotor->radius_m * rotor->radius_m, pref = c.rho * area * c.vt * c.vt * c.vt;
-    o.power_w = o.cp * pref;
-    o.power_induced_w = c.cpi_ind * pref;
-    o.power_profile_w = c.cpo * pref;
-    o.thrust_n = o.ct * c.rho * area * c.vt * c.vt;
-    /* (1 - e) beta(psi) ~ beta_0 + beta_long cos psi + beta_lat sin psi */
-    o.coning_rad = (QP_C(1.0) - e) * b0;
-    o.beta_1c_rad = (QP_C(1.0) - e) * b1c;
-    o.beta_1s_rad = (QP_C(1.0) - e) * b1s;
-    o.alpha_tpp_rad = op->shaft_angle_rad + o.beta_1c_rad;
-    qp_real cb = qp_cos(o.beta_1c_rad), sb = qp_sin(o.beta_1c_rad);
-    o.ct_tpp = o.ct * cb - o.ch * sb;
-    o.ch_tpp = o.ch * cb + o.ct * sb;
-    o.lag_mean_rad = c.zeta_sum;
-    o.ms_weight_type1 = op->inflow == QP_INFLOW_MANGLER_SQUIRE ? c.ms_w1 : QP_C(0.0);
-    o.revolutions = (uint16_t)revs;
-    o.inflow_iterations = (uint16_t)(it + 1);
-    const qp_real *chk[12] = {&o.ct, &o.ch, &o.cy, &o.cq, &o.cmx, &o.cmy, &o.power_w, &o.power_induced_w,
-                              &o.power_profile_w, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad};
-    for (int i = 0; i < 12; i++)
-        if (!qp_finite(*chk[i])) {
-            ws->warm = false;
-            return fail(diag, "solution", QP_ERR_NO_SOLUTION);
-        }
-    *out = o;
-    return warn;
+    s = finish(&c, ws, z, revs, it + 1, out, diag);
+    return s != QP_OK ? s : warn;
 }
 
 /* ---- trim ------------------------------------------------------------------------------------ */
