@@ -63,13 +63,17 @@ typedef struct {
     qp_real ms_w1;              /**< Mangler-Squire type I weight of the last pass */
     bool warm;
     uint16_t revolutions;       /**< revolutions integrated in the last call */
+    qp_real beta_1c_rad;        /**< longitudinal flapping of the last solution (a retrim's shaft angle guess) */
     qp_real beta_hist[QP_MAX_AZIMUTH];
     qp_real root_moment_hist[QP_MAX_AZIMUTH];
-    /* Jacobian of the periodic-state residuals from the last solve (finite differences, then
-     * Broyden updates), reused by the next warm solve: a trim's nearby solves then take a
-     * couple of revolutions instead of n_state + 2 per Newton step */
-    qp_real jac[7][7];
-    uint8_t jac_n;              /**< its size (0: none) */
+    /* Jacobian of the residuals in (blade state, lambda0[, trim controls]) from the last solve
+     * or coupled trim (finite differences, then Broyden updates), reused by the next warm call:
+     * nearby solves then take a couple of revolutions instead of n_state + 2 per Newton step.
+     * The periodic block is the top-left (n_state + 1) square. */
+    qp_real jac[10][10];
+    uint8_t jac_n;              /**< size of its periodic block (0: none) */
+    uint8_t coupled_n;          /**< size of the whole matrix as the last coupled trim left it (0: none) */
+    uint8_t coupled_mode;       /**< 1 + that trim's mode (0: none) */
     qp_real trim_jac[3][3];     /**< the last trim's control Jacobian, for the next trim */
     uint8_t trim_jac_mode;      /**< 1 + the trim mode it belongs to (0: none) */
 } qp_forward_ws;

@@ -628,6 +628,8 @@ static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsi
     ws->lambda0 = c->lambda0;
     ws->ms_w1 = c->ms_w1;
     ws->warm = true;
+    qp_real b0, b1s;
+    flap_fit(c, &b0, &ws->beta_1c_rad, &b1s);
     ws->revolutions = (uint16_t)revs;
     for (unsigned k = 0; k < c->n_psi; k++) {
         ws->beta_hist[k] = c->beta_h[k];
@@ -822,19 +824,273 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
 }
 
 /* ---- trim ------------------------------------------------------------------------------------ */
-/* Trim residuals of a solution at controls o: CT - target, then for a thrust trim the tip-path
- * plane angle error, for a wind-tunnel trim the one-per-rev flapping (unused entries zero). */
-static void trim_residuals(qp_trim_mode mode, const qp_forward_op *o, const qp_forward_result *r, qp_real ct_t,
+/* Trim residuals at shaft angle shaft_rad with thrust coefficient ct and flapping b1c, b1s:
+ * CT - target, then for a thrust trim the tip-path plane angle error, for a wind-tunnel trim the
+ * one-per-rev flapping (unused entries zero). */
+static void trim_residuals(qp_trim_mode mode, qp_real shaft_rad, qp_real ct, qp_real b1c, qp_real b1s, qp_real ct_t,
                            qp_real alpha_tpp_rad, qp_real res[3])
 {
-    res[0] = r->ct - ct_t;
+    res[0] = ct - ct_t;
     res[1] = res[2] = QP_C(0.0);
     if (mode == QP_TRIM_THRUST) {
-        res[1] = o->shaft_angle_rad + r->beta_1c_rad - alpha_tpp_rad;
+        res[1] = shaft_rad + b1c - alpha_tpp_rad;
     } else if (mode == QP_TRIM_WINDTUNNEL) {
-        res[1] = r->beta_1c_rad;
-        res[2] = r->beta_1s_rad;
+        res[1] = b1c;
+        res[2] = b1s;
     }
+}
+
+#define NUNK (MAX_STATE + 4)  /* blade state, lambda0, up to three controls */
+#define COUPLED_IT_MAX 16
+#define COUPLED_FD_MAX 3
+
+typedef struct {
+    qp_trim_mode mode;
+    unsigned nu;
+    size_t off[3];            /* the controls' offsets in qp_forward_op */
+    qp_real ct_t, alpha_tpp_rad, tol_ct, tol_b;
+} trim_spec;
+
+/* One recorded revolution at y = (state, lambda0, controls): residuals F (periodicity,
+ * momentum, trim), their largest value in units of its tolerance (conv: below 1 is converged)
+ * and a merit for the line search, the root-sum-square in units of fixed scales (the float
+ * build's tolerances, so that both builds weigh the residuals alike). p receives the controls. */
+static qp_status coupled_eval(fctx *c, const trim_spec *t, qp_forward_op *p, const qp_real *y, const qp_real *lag,
+                              const qp_real *dct, qp_real *w1, qp_real *F, qp_real *conv, qp_real *merit)
+{
+    unsigned ns = c->n_state, nz = ns + 1;
+    for (unsigned j = 0; j < t->nu; j++) *(qp_real *)((char *)p + t->off[j]) = y[nz + j];
+    ctx_controls(c, p);
+    qp_real x1[MAX_STATE], gm;
+    qp_status s = eval_rev(c, y, y[ns], lag, dct, x1, &gm, w1);
+    if (QP_IS_ERROR(s)) return s;
+    qp_real b0, b1c, b1s, res[3];
+    flap_fit(c, &b0, &b1c, &b1s);
+    trim_residuals(t->mode, p->shaft_angle_rad, c->ct, b1c, b1s, t->ct_t, t->alpha_tpp_rad, res);
+    qp_real m = QP_C(0.0), q = QP_C(0.0);
+    for (unsigned j = 0; j < ns; j++) {
+        F[j] = x1[j] - y[j];
+        m = qp_max(m, qp_fabs(F[j]) / SHOOT_TOL);
+        q += (F[j] / QP_C(2e-5)) * (F[j] / QP_C(2e-5));
+    }
+    F[ns] = gm;
+    m = qp_max(m, qp_fabs(gm) / INFLOW_TOL);
+    q += (gm / QP_C(5e-6)) * (gm / QP_C(5e-6));
+    for (unsigned j = 0; j < t->nu; j++) {
+        qp_real tol = j == 0 ? t->tol_ct : t->tol_b;
+        F[nz + j] = res[j];
+        m = qp_max(m, qp_fabs(res[j]) / tol);
+        q += (res[j] / tol) * (res[j] / tol);
+    }
+    *conv = qp_finite(m) ? m : QP_HUGE;
+    *merit = qp_finite(q) ? qp_sqrt(q) : QP_HUGE;
+    return s;
+}
+
+/* Thrust against collective once the blade state and inflow have followed (the state block
+ * eliminated from the coupled Jacobian): the slope the nested trim's stall guard looks at. */
+static qp_real thrust_slope(const qp_forward_ws *ws, unsigned nz)
+{
+    qp_real A[NUNK][NUNK], w[NUNK];
+    for (unsigned m = 0; m < nz; m++) {
+        w[m] = ws->jac[m][nz];
+        for (unsigned j = 0; j < nz; j++) A[m][j] = ws->jac[m][j];
+    }
+    if (!qp_solve_dense(nz, &A[0][0], NUNK, w)) return QP_C(0.0);
+    qp_real d = ws->jac[nz][nz];
+    for (unsigned j = 0; j < nz; j++) d -= ws->jac[nz][j] * w[j];
+    return d;
+}
+
+/*
+ * Trim by Newton on the blade state at psi = 0, lambda0 and the controls together: one
+ * revolution evaluates periodicity, momentum and trim residuals at once, so the periodic orbit
+ * and the trim converge together instead of one inside the other. Finite-difference Jacobian
+ * (n = n_state + 1 + controls revolutions; at most COUPLED_FD_MAX of them), Broyden updates in
+ * between, the Jacobian kept for the next trim. Worst case COLD_MARCH + COUPLED_FD_MAX n +
+ * 4 COUPLED_IT_MAX revolutions. Returns with *done false (workspace state restored) where it
+ * does not converge, stalls (thrust not rising with collective) or leaves the control range:
+ * the caller then trims with nested solves, which has the stall safeguards.
+ */
+static qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *hub, qp_forward_op *o, const trim_spec *t,
+                              qp_forward_ws *ws, qp_forward_result *out, qp_diag *diag, unsigned *revs_out,
+                              unsigned *iters_out, bool *done)
+{
+    *done = false;
+    *revs_out = 0;
+    *iters_out = 0;
+    fctx c;
+    qp_status s = ctx_init(&c, rotor, hub, o, diag);
+    if (s != QP_OK) return s;
+    qp_forward_op p = *o;
+    ctx_controls(&c, &p);
+    /* what the fallback needs back if this does not converge */
+    qp_real x_save[MAX_STATE], l0_save = ws->lambda0, w1_save = ws->ms_w1;
+    bool warm_save = ws->warm;
+    for (unsigned j = 0; j < MAX_STATE; j++) x_save[j] = ws->x[j];
+    bool cold = !ws->warm;
+    ctx_attach(&c, ws);
+    unsigned ns = c.n_state, nz = ns + 1, n = nz + t->nu, revs = 0, it = 0;
+    const unsigned ld = (unsigned)(sizeof ws->jac[0] / sizeof ws->jac[0][0]);
+    (void)diag;
+    uint8_t tag = (uint8_t)(1u + (unsigned)t->mode);
+    qp_real y[NUNK], F[NUNK], conv = QP_HUGE, nrm = QP_HUGE, lag[3] = {QP_C(2.0) * ws->lambda0 * ws->lambda0, QP_C(0.0), QP_C(0.0)};
+    qp_real dct[QP_MAX_STATIONS], w1 = ws->ms_w1;
+    bool have_dct = false, ok = false, have_eval = false, fresh = false;
+    qp_status st_y = QP_OK; /* warnings of the revolution at y */
+    for (unsigned j = 0; j < ns; j++) y[j] = ws->x[j];
+    y[ns] = ws->lambda0;
+    for (unsigned j = 0; j < t->nu; j++) y[nz + j] = *(const qp_real *)((const char *)o + t->off[j]);
+    if (cold) {
+        s = march_cold(&c, ws, y, lag, dct, &w1, &revs);
+        if (QP_IS_ERROR(s)) goto give_up;
+        have_dct = true;
+    }
+    unsigned n_fd = 0, n_up = 0, n_slow = 0;
+    bool have_j = warm_save && ws->coupled_mode == tag && ws->coupled_n == n;
+    for (it = 0; it < COUPLED_IT_MAX; it++) {
+        if (!have_eval) {
+            s = coupled_eval(&c, t, &p, y, lag, have_dct ? dct : NULL, &w1, F, &conv, &nrm);
+            revs++;
+            if (QP_IS_ERROR(s)) goto give_up;
+            st_y = s;
+        }
+        have_eval = false;
+        if (conv < QP_C(1.0)) {
+            keep_loads(&c, ws, lag, dct);
+            ok = true;
+            break;
+        }
+        if (nrm >= QP_HUGE) break;
+        bool reuse = !fresh && have_j;
+        if (reuse) {
+            /* the revolution's loads shape the next inflow and tip loss */
+            keep_loads(&c, ws, lag, dct);
+            have_dct = true;
+            update_tip_loss(&c, ws);
+        } else {
+            /* finite differences with the same tip loss and lagged loads as F was evaluated
+             * with (they are updated after the next step): a change of those between F and
+             * the columns would enter the columns divided by the step */
+            if (n_fd == COUPLED_FD_MAX) break;
+            n_fd++;
+            for (unsigned j = 0; j < n; j++) {
+                qp_real yp[NUNK], Fp[NUNK], cvp, np;
+                for (unsigned m = 0; m < n; m++) yp[m] = y[m];
+                qp_real h = j < ns ? QP_C(1e-3) * qp_max(QP_C(1.0), qp_fabs(y[j]))
+                            : j == ns ? QP_C(1e-3) * qp_max(QP_C(0.01), qp_fabs(y[j]))
+                                      : QP_C(0.2) * QP_DEG;
+                yp[j] += h;
+                qp_real wtmp = w1;
+                s = coupled_eval(&c, t, &p, yp, lag, have_dct ? dct : NULL, &wtmp, Fp, &cvp, &np);
+                revs++;
+                if (QP_IS_ERROR(s)) goto give_up;
+                for (unsigned m = 0; m < n; m++) ws->jac[m][j] = (Fp[m] - F[m]) / h;
+            }
+            ws->coupled_n = (uint8_t)n;
+            ws->coupled_mode = tag;
+            have_j = true;
+        }
+        /* thrust must rise with collective; otherwise (blade stall) the nested trim takes over */
+        if (!(ws->jac[nz][nz] > QP_C(0.0)) || !(thrust_slope(ws, nz) > QP_C(0.0))) {
+            if (reuse) {
+                fresh = true;
+                have_j = false;
+                have_eval = true;
+                continue;
+            }
+            break;
+        }
+        qp_real A[NUNK][NUNK], step[NUNK];
+        for (unsigned m = 0; m < n; m++) {
+            step[m] = -F[m];
+            for (unsigned j = 0; j < n; j++) A[m][j] = ws->jac[m][j];
+        }
+        if (!qp_solve_dense(n, &A[0][0], NUNK, step)) {
+            if (reuse) {
+                fresh = true;
+                have_j = false;
+                have_eval = true;
+                continue;
+            }
+            break;
+        }
+        /* bounded step (0.2 rad of state, 0.05 of lambda0, 3 deg of control), scaled as a whole:
+         * clamping single components would leave the state's part of a coupled step inconsistent */
+        qp_real scale = QP_C(1.0);
+        for (unsigned j = 0; j < n; j++) {
+            qp_real lim = j < ns ? QP_C(0.2) : j == ns ? QP_C(0.05) : QP_C(3.0) * QP_DEG;
+            if (qp_fabs(step[j]) * scale > lim) scale = lim / qp_fabs(step[j]);
+        }
+        for (unsigned j = 0; j < n; j++) step[j] *= scale;
+        /* damped step: halve until the residual decreases (at most 3 halvings; one try with a
+         * kept Jacobian, which is refreshed instead) */
+        qp_real yt[NUNK], Ft[NUNK], ct = QP_HUGE, nt = QP_HUGE, tt = QP_C(1.0);
+        for (unsigned ls = 0; ls < 4; ls++, tt *= QP_C(0.5)) {
+            for (unsigned j = 0; j < n; j++) yt[j] = y[j] + tt * step[j];
+            if (c.mu_z + yt[ns] < QP_C(-0.5)) yt[ns] = QP_C(-0.5) - c.mu_z;
+            bool inside = true;
+            for (unsigned j = nz; j < n; j++) inside = inside && qp_fabs(yt[j]) <= QP_C(0.7);
+            if (!inside) goto give_up;
+            s = coupled_eval(&c, t, &p, yt, lag, have_dct ? dct : NULL, &w1, Ft, &ct, &nt);
+            revs++;
+            if (QP_IS_ERROR(s)) goto give_up;
+            if (nt < nrm || reuse) break;
+        }
+        /* the lagged tip loss and loads move the residuals a little between revolutions, so a
+         * kept Jacobian's step may raise the merit somewhat and still be sound: up to twice,
+         * twice the merit is accepted (Broyden learns from the step) before a refresh */
+        if (reuse && !(nt < nrm) && nt < QP_C(2.0) * nrm && n_up < 2) {
+            n_up++;
+        } else if (reuse && !(nt < nrm)) {
+            fresh = true; /* evaluate at y again with a fresh Jacobian */
+            have_j = false;
+            continue;
+        }
+        if (nt < QP_HUGE)
+            qp_broyden_update(n, &ws->jac[0][0], ld, yt, y, Ft, F);
+        fresh = false;
+        /* a kept Jacobian that twice in a row fails to halve the merit is refreshed at the new
+         * point (F there is consistent with the columns: no load update in between); not within
+         * a factor 20 of the tolerances, where rounding and the lagged loads set the pace */
+        n_slow = reuse && nt > QP_C(0.5) * nrm && ct > QP_C(20.0) ? n_slow + 1 : 0;
+        if (n_slow >= 2) {
+            fresh = true;
+            have_j = false;
+            n_slow = 0;
+        }
+        for (unsigned j = 0; j < n; j++) {
+            y[j] = yt[j];
+            F[j] = Ft[j];
+        }
+        nrm = nt;
+        conv = ct;
+        st_y = s;
+        have_eval = true;
+    }
+    if (!ok && have_eval && conv < QP_C(1.0)) { /* the last step converged */
+        keep_loads(&c, ws, lag, dct);
+        ok = true;
+    }
+    /* a solution on the stalled side of the thrust curve is not a trim (as in the nested trim) */
+    if (!ok || !(thrust_slope(ws, nz) > QP_C(0.0)) || finish(&c, ws, y, revs, it + 1, out, NULL) != QP_OK) goto give_up;
+    *revs_out = revs;
+    *iters_out = it;
+    ws->jac_n = (uint8_t)nz; /* its periodic block serves the next plain solve */
+    *o = p;
+    *done = true;
+    return st_y;
+give_up:
+    *revs_out = revs;
+    *iters_out = it;
+    ws->coupled_mode = 0;
+    ws->coupled_n = 0;
+    ws->jac_n = 0;
+    ws->warm = warm_save;
+    ws->lambda0 = l0_save;
+    ws->ms_w1 = w1_save;
+    for (unsigned j = 0; j < MAX_STATE; j++) ws->x[j] = x_save[j];
+    return QP_OK;
 }
 
 qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_op *op, qp_trim_mode mode,
@@ -862,10 +1118,26 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
                      &o.cyclic_1s_rad};
     size_t off[3];
     for (unsigned j = 0; j < 3; j++) off[j] = (size_t)((char *)u[j] - (char *)&o);
-    if (mode == QP_TRIM_THRUST) o.shaft_angle_rad = alpha_tpp_rad;
+    /* a retrim starts from the shaft angle that gave the previous solution's flapping */
+    if (mode == QP_TRIM_THRUST) o.shaft_angle_rad = alpha_tpp_rad - (ws->warm ? ws->beta_1c_rad : QP_C(0.0));
     qp_forward_result r;
     qp_status best_st = QP_OK;
     const qp_real tol_ct = QP_C(2e-4) * ct_t, tol_b = QP_C(2e-4);
+    trim_spec spec = {mode, nu, {off[0], off[1], off[2]}, ct_t, alpha_tpp_rad, tol_ct, tol_b};
+    unsigned c_revs = 0, c_iters = 0;
+    bool c_done = false;
+    s = trim_coupled(rotor, hub, &o, &spec, ws, &r, diag, &c_revs, &c_iters, &c_done);
+    if (QP_IS_ERROR(s)) return s;
+    if (c_done) {
+        r.trim_iterations = (uint16_t)c_iters;
+        r.trim_solves = 1;
+        r.trim_revolutions = c_revs;
+        *op = o;
+        *out = r;
+        return s;
+    }
+    o = *op; /* the nested trim below starts again from the given controls */
+    if (mode == QP_TRIM_THRUST) o.shaft_angle_rad = alpha_tpp_rad;
     /* Jacobian kept across iterations: finite differences once, then Broyden updates; a fresh
      * finite-difference Jacobian whenever an iteration fails to halve the (scaled) residual */
     qp_real J[MAX_STATE + 1][MAX_STATE + 1], res_prev[3] = {0}, u_prev[3] = {0}, nrm_prev = QP_HUGE;
@@ -875,7 +1147,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
             for (unsigned j = 0; j < nu; j++) J[m][j] = ws->trim_jac[m][j];
     bool first = true;
     unsigned n_solves = 0, it;
-    uint32_t n_revs = 0;
+    uint32_t n_revs = c_revs;
     for (it = 0; it < 20; it++) {
         s = qp_forward_solve(rotor, hub, &o, ws, &r, diag);
         if (QP_IS_ERROR(s)) return s;
@@ -883,7 +1155,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
         n_revs += r.revolutions;
         best_st = s;
         qp_real res[3];
-        trim_residuals(mode, &o, &r, ct_t, alpha_tpp_rad, res);
+        trim_residuals(mode, o.shaft_angle_rad, r.ct, r.beta_1c_rad, r.beta_1s_rad, ct_t, alpha_tpp_rad, res);
         bool ok = qp_fabs(res[0]) < tol_ct && qp_fabs(res[1]) < tol_b && qp_fabs(res[2]) < tol_b;
         if (ok) {
             r.trim_iterations = (uint16_t)it;
@@ -914,7 +1186,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
                 n_solves++;
                 n_revs += rp.revolutions;
                 qp_real rr[3];
-                trim_residuals(mode, &p, &rp, ct_t, alpha_tpp_rad, rr);
+                trim_residuals(mode, p.shaft_angle_rad, rp.ct, rp.beta_1c_rad, rp.beta_1s_rad, ct_t, alpha_tpp_rad, rr);
                 for (unsigned m = 0; m < nu; m++) J[m][j] = (rr[m] - res[m]) / h;
                 if (j == nu - 1) have_j = true;
             }
