@@ -128,13 +128,19 @@ typedef enum {
 } qp_trim_mode;
 
 /**
- * Trim. QP_TRIM_THRUST: op->shaft_angle_rad is replaced by alpha_tpp_rad - beta_1c (iterated);
- * QP_TRIM_COLLECTIVE: collective only, shaft and cyclics as given (alpha_tpp_rad unused).
- * Newton with a finite-difference Jacobian, then Broyden updates (a fresh finite-difference one
- * whenever an iteration fails to halve the residual); the Jacobian is kept in the workspace for
- * the next trim. Steps bounded to 3 deg; where thrust does not rise with collective (blade stall)
- * the collective steps down 3 deg instead. At most 20 iterations; the counts are in
- * out->trim_iterations, trim_solves, trim_revolutions.
+ * Trim. QP_TRIM_THRUST: op->shaft_angle_rad is replaced by alpha_tpp_rad - beta_1c (iterated,
+ * starting from the workspace's last beta_1c when warm); QP_TRIM_COLLECTIVE: collective only,
+ * shaft and cyclics as given (alpha_tpp_rad unused).
+ * First a coupled Newton on (blade state at psi = 0, lambda0, controls): each revolution gives
+ * the periodicity, momentum and trim residuals together. Finite-difference Jacobian (n_state + 1
+ * + controls revolutions, at most 3 times), Broyden updates, the Jacobian kept in the workspace
+ * for the next trim; steps bounded (3 deg of control) and damped; at most 16 iterations.
+ * Where it does not converge, or finds thrust not rising with collective (blade stall), the
+ * nested trim runs: Newton on the controls over converged periodic solves (finite differences,
+ * then Broyden; steps bounded to 3 deg; on the stalled side the collective steps down 3 deg), at
+ * most 20 iterations. Worst case about 4 + 3 (n + 1) + 64 revolutions for the coupled part,
+ * plus the nested trim. Counts in out->trim_iterations, trim_solves (a coupled trim counts as
+ * one solve) and trim_revolutions (both parts).
  * @return as qp_forward_solve, plus QP_WARN_NOT_CONVERGED with the best state on failure.
  *         The trimmed controls are written back to *op.
  */

@@ -387,6 +387,57 @@ static void test_forward_robustness(void)
     CHECK(qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, -5.0f, 0.0f, &ws, &r, &d) == QP_ERR_RANGE);
 }
 
+/* The coupled trim's answer is a trim: re-solving at its controls from a cold workspace gives
+ * the target thrust and the asked flapping (thrust and wind-tunnel trims, articulated and
+ * teetering hubs). The bench case (CH-47, 36 x 40, 20 m/s) takes one coupled solve. */
+static void test_trim_consistent(void)
+{
+    struct {
+        const char *file;
+        qp_trim_mode mode;
+        double speed, thrust, alpha;
+        int n_psi;
+    } cases[] = {
+        {"host_sim/rotors/ch47_model.ini", QP_TRIM_THRUST, 20.0, 354.0, 0.03, 36},
+        {"host_sim/rotors/ch47_model.ini", QP_TRIM_WINDTUNNEL, 20.0, 354.0, 0.0, 36},
+        {"host_sim/rotors/baseline_700.ini", QP_TRIM_THRUST, 12.0, 82.5, 0.05, 24},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        rotor_file rf = load(cases[k].file);
+        qp_rotor rot;
+        qp_hub hub;
+        qp_diag d;
+        CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
+        CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+        qp_forward_op op = op_from(&rf);
+        op.n_azimuth = (uint8_t)cases[k].n_psi;
+        op.speed_m_s = (qp_real)cases[k].speed;
+        op.collective_rad = (qp_real)(8 * D2R);
+        qp_forward_ws ws, cold;
+        qp_forward_result r, c;
+        CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
+        qp_status s = qp_forward_trim(&rot, &hub, &op, cases[k].mode, (qp_real)cases[k].thrust, (qp_real)cases[k].alpha,
+                                      &ws, &r, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        CHECK(qp_forward_solve(&rot, &hub, &op, &cold, &c, &d) >= 0);
+        printf("  %s %s: %u solves, %u revolutions; re-solved thrust %.3f N, power %.2f (trim %.2f) W\n",
+               cases[k].file + 16, cases[k].mode == QP_TRIM_THRUST ? "thrust" : "wind tunnel", (unsigned)r.trim_solves,
+               (unsigned)r.trim_revolutions, (double)c.thrust_n, (double)c.power_w, (double)r.power_w);
+        CHECK_REL(c.thrust_n, cases[k].thrust, 1e-3);
+        CHECK_REL(c.power_w, r.power_w, 1e-3);
+        if (cases[k].mode == QP_TRIM_THRUST) {
+            CHECK_NEAR(op.shaft_angle_rad + c.beta_1c_rad, cases[k].alpha, 5e-4);
+        } else {
+            CHECK_NEAR(c.beta_1c_rad, 0.0, 5e-4);
+            CHECK_NEAR(c.beta_1s_rad, 0.0, 5e-4);
+        }
+        if (k == 0) {
+            CHECK(r.trim_solves == 1);
+            CHECK(r.trim_revolutions <= 20); /* 15 measured (float and double) */
+        }
+    }
+}
+
 int main(void)
 {
     QT_RUN(test_hover_continuity);
@@ -396,6 +447,7 @@ int main(void)
     QT_RUN(test_ch47_lateral_flapping);
     QT_RUN(test_zero_lag_damping);
     QT_RUN(test_trim_robust_and_warm);
+    QT_RUN(test_trim_consistent);
     QT_RUN(test_forward_robustness);
     return qt_done();
 }
