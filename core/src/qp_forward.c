@@ -912,7 +912,7 @@ static qp_real thrust_slope(const qp_forward_ws *ws, unsigned nz)
  * does not converge, stalls (thrust not rising with collective) or leaves the control range:
  * the caller then trims with nested solves, which has the stall safeguards.
  */
-static qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *hub, qp_forward_op *o, const trim_spec *t,
+static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *hub, qp_forward_op *o, const trim_spec *t,
                               qp_forward_ws *ws, qp_forward_result *out, qp_diag *diag, unsigned *revs_out,
                               unsigned *iters_out, bool *done)
 {
