@@ -55,6 +55,11 @@ static void print_json(const qp_forward_op *op, const qp_forward_result *r, qp_s
     json_num(stdout, "cyclic_lat_deg", op->cyclic_1s_rad / D2R, true);
     json_num(stdout, "alpha_shaft_deg", op->shaft_angle_rad / D2R, true);
     json_num(stdout, "alpha_tpp_deg", r->alpha_tpp_rad / D2R, true);
+    json_num(stdout, "ct_tpp", r->ct_tpp, true);
+    json_num(stdout, "ch_tpp", r->ch_tpp, true);
+    json_num(stdout, "pitch_moment_mean_nm", r->pitch_moment_mean_nm, true);
+    json_num(stdout, "pitch_moment_min_nm", r->pitch_moment_min_nm, true);
+    json_num(stdout, "pitch_moment_max_nm", r->pitch_moment_max_nm, true);
     json_num(stdout, "lag_mean_deg", r->lag_mean_rad / D2R, true);
     json_num(stdout, "ms_weight_type1", r->ms_weight_type1, true);
     json_num(stdout, "revolutions", r->revolutions, true);
@@ -246,7 +251,7 @@ int cmd_forward(int argc, char **argv)
         !cli_number(&a, "--flat-plate-m2", &fp, false))
         return CLI_USAGE;
     const char *inflow = cli_get(&a, "--inflow"), *trim = cli_get(&a, "--trim"), *hub = cli_get(&a, "--hub");
-    const char *sweep = cli_get(&a, "--sweep-speed-mps"), *plot = cli_get(&a, "--plot");
+    const char *sweep = cli_get(&a, "--sweep-speed-mps"), *plot = cli_get(&a, "--plot"), *csv = cli_get(&a, "--csv");
     bool json = cli_flag(&a, "--json"), all_models = cli_flag(&a, "--all-inflow");
     if (!cli_all_used(&a)) return CLI_USAGE;
     qp_forward_op op;
@@ -329,6 +334,19 @@ int cmd_forward(int argc, char **argv)
             fprintf(stderr, "qoptr: forward: %s%s%s\n", qp_status_str(st), d.field ? ": " : "", d.field ? d.field : "");
             return CLI_USAGE;
         }
+        if (csv) {
+            /* azimuth histories of blade 1 over the periodic revolution */
+            FILE *f = fopen(csv, "w");
+            if (!f) {
+                fprintf(stderr, "qoptr: --csv: cannot write '%s'\n", csv);
+                return 1;
+            }
+            fprintf(f, "psi_deg,beta_deg,lag_moment_nm,pitch_moment_nm\n");
+            for (unsigned k = 0; k < op.n_azimuth; k++)
+                fprintf(f, "%.3f,%.5f,%.5f,%.6f\n", 360.0 * k / op.n_azimuth, ws.beta_hist[k] / D2R,
+                        (double)ws.lag_moment_hist_nm[k], (double)ws.pitch_moment_hist_nm[k]);
+            fclose(f);
+        }
         if (json) print_json(&op, &r, st, r.trim_iterations);
         else {
             printf("%s at %.2f m/s (mu %.4f), %s inflow, %s: status %s\n", rf.name, speed, (double)r.mu,
@@ -342,6 +360,9 @@ int cmd_forward(int argc, char **argv)
                    r.alpha_tpp_rad / D2R);
             printf("  flapping: coning %.3f, longitudinal %.3f, lateral %.3f deg; %d revolutions\n",
                    r.coning_rad / D2R, r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, r.revolutions);
+            printf("  tip-path plane: CT %.6f, CH %.2e; blade root pitching moment %.4f N m (%.4f .. %.4f over azimuth)\n",
+                   (double)r.ct_tpp, (double)r.ch_tpp, (double)r.pitch_moment_mean_nm, (double)r.pitch_moment_min_nm,
+                   (double)r.pitch_moment_max_nm);
         }
         return 0;
     }
@@ -358,6 +379,16 @@ int cmd_forward(int argc, char **argv)
         models[nm++] = op.inflow;
     }
     static double xs[QP_INFLOW_COUNT][200], pw[QP_INFLOW_COUNT][200], blat[QP_INFLOW_COUNT][200], blong[QP_INFLOW_COUNT][200];
+    FILE *cf = NULL;
+    if (csv) {
+        cf = fopen(csv, "w");
+        if (!cf) {
+            fprintf(stderr, "qoptr: --csv: cannot write '%s'\n", csv);
+            return 1;
+        }
+        fprintf(cf, "inflow,speed_mps,mu,power_w,power_induced_w,power_profile_w,thrust_n,coning_deg,beta_long_deg,"
+                    "beta_lat_deg,collective_deg,alpha_shaft_deg,alpha_tpp_deg,pitch_moment_mean_nm,trim_revolutions,status\n");
+    }
     int cnt[QP_INFLOW_COUNT] = {0};
     if (json) printf("{\"sweep\": [");
     else printf("%-20s %8s %7s %10s %10s %9s %9s %8s\n", "inflow", "speed", "mu", "power_w", "thrust_n", "b1c_deg", "b1s_deg", "status");
@@ -385,6 +416,12 @@ int cmd_forward(int argc, char **argv)
             blat[mi][k] = r.beta_1s_rad / D2R;
             blong[mi][k] = r.beta_1c_rad / D2R;
             }
+            if (cf)
+                fprintf(cf, "%s,%.3f,%.5f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%u,%d\n",
+                        forward_inflow_name(o.inflow), (double)o.speed_m_s, (double)r.mu, (double)r.power_w,
+                        (double)r.power_induced_w, (double)r.power_profile_w, (double)r.thrust_n, r.coning_rad / D2R,
+                        r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, o.collective_rad / D2R, o.shaft_angle_rad / D2R,
+                        r.alpha_tpp_rad / D2R, (double)r.pitch_moment_mean_nm, (unsigned)r.trim_revolutions, st);
             if (json) {
                 printf("%s{", first ? "" : ", ");
                 json_str(stdout, "inflow", forward_inflow_name(o.inflow), true);
@@ -417,6 +454,7 @@ int cmd_forward(int argc, char **argv)
         }
     }
     if (json) printf("]}\n");
+    if (cf) fclose(cf);
     if (plot) {
         svg_panel p[3];
         memset(p, 0, sizeof p);

@@ -19,7 +19,7 @@ static void usage(FILE *f)
             "              [--inflow uniform|glauert|coleman|drees|payne|white-blake|pitt-peters|pitt-peters-moments|\n"
             "              mangler-squire|howlett] [--trim prescribed|thrust|windtunnel] [--alpha-tpp-deg A]\n"
             "              [--shaft-deg S] [--cyclic-1c-deg C] [--cyclic-1s-deg S] [--hub articulated|teeter-soft|\n"
-            "              teeter-stiff] [--rpm N] [--flat-plate-m2 F] [--json] [--all-inflow] [--plot F.svg]\n"
+            "              teeter-stiff] [--rpm N] [--flat-plate-m2 F] [--json] [--csv F.csv] [--all-inflow] [--plot F.svg]\n"
             "  forward     --trim vehicle --vehicle FILE (--speed-mps V | --sweep-speed-mps A:B:N) [--mass-kg M]\n"
             "              [--rotor FILE] [--json] [--plot F.svg]   (free-flight trim: attitude, tail rotor)\n"
             "  endurance   --vehicle FILE [--mass-kg M] [--speed-mps V] [--headwind-mps W] [--max-speed-mps V]\n"

@@ -64,8 +64,10 @@ typedef struct {
     bool warm;
     uint16_t revolutions;       /**< revolutions integrated in the last call */
     qp_real beta_1c_rad;        /**< longitudinal flapping of the last solution (a retrim's shaft angle guess) */
-    qp_real beta_hist[QP_MAX_AZIMUTH];
-    qp_real root_moment_hist[QP_MAX_AZIMUTH];
+    /* azimuth histories of the last solution, blade 1, one per azimuth step from psi = 0 */
+    qp_real beta_hist[QP_MAX_AZIMUTH];            /**< flap angle (rad; teetering: beta_p + beta_T) */
+    qp_real lag_moment_hist_nm[QP_MAX_AZIMUTH];   /**< aerodynamic in-plane moment about the lag hinge (N m; 0 for a stiff in-plane hub) */
+    qp_real pitch_moment_hist_nm[QP_MAX_AZIMUTH]; /**< blade root pitching moment: section moments about the quarter-chord line, integrated over the span (N m, nose up +) */
     /* Jacobian of the residuals in (blade state, lambda0[, trim controls]) from the last solve
      * or coupled trim (finite differences, then Broyden updates), reused by the next warm call:
      * nearby solves then take a couple of revolutions instead of n_state + 2 per Newton step.
@@ -86,6 +88,7 @@ typedef struct {
     qp_real alpha_tpp_rad;
     qp_real ct_tpp, ch_tpp;      /**< thrust and H force in the tip-path-plane frame */
     qp_real lag_mean_rad;
+    qp_real pitch_moment_mean_nm, pitch_moment_min_nm, pitch_moment_max_nm; /**< blade root pitching moment over azimuth (about the quarter chord) */
     qp_real ms_weight_type1;     /**< Mangler-Squire fitted type I weight (else 0) */
     uint16_t revolutions;        /**< revolutions integrated by this solve (the last one of a trim) */
     uint16_t inflow_iterations;

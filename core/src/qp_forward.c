@@ -137,6 +137,7 @@ typedef struct {
     qp_real ct, ch, cy, cq, cmx, cmy, cpi_ind, cpo, phi_sum[QP_MAX_STATIONS], dct_r[QP_MAX_STATIONS];
     qp_real beta_h[QP_MAX_AZIMUTH], zeta_sum;
     qp_real lag_moment_h[QP_MAX_AZIMUTH];
+    qp_real pitch_moment_h[QP_MAX_AZIMUTH];
 } fctx;
 
 static qp_real inflow_at(const fctx *c, unsigned i, unsigned k)
@@ -167,6 +168,7 @@ static qp_real inflow_at(const fctx *c, unsigned i, unsigned k)
 /* Spanwise force integrals of one blade: R int F dr and R^2 int F r dr (N, N m). */
 typedef struct {
     qp_real fz, fzr, fr, frr, fx, fxr;
+    qp_real mp; /* aerodynamic pitching moment about the quarter-chord line (N m, nose up +) */
 } blade_int;
 
 /* Blade loads at azimuth index k (cos/sin of the blade's azimuth given) for flap angle beta
@@ -181,7 +183,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
     qp_real R = rot->radius_m, q = QP_C(0.5) * c->rho * c->vt * c->vt;
     qp_real cb = qp_cos(beta), sb = qp_sin(beta), cz = qp_cos(zeta), sz = qp_sin(zeta);
     qp_real theta_c = op->collective_rad + op->cyclic_1c_rad * cp + op->cyclic_1s_rad * sp;
-    blade_int t = {0, 0, 0, 0, 0, 0};
+    blade_int t = {0, 0, 0, 0, 0, 0, 0};
     for (unsigned i = 0; i < rot->n; i++) {
         qp_real r = rot->r[i], dr = rot->dr[i], ch = rot->chord_m[i];
         qp_real lam = inflow_at(c, i, k);
@@ -197,6 +199,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
             c->st = s;
             co.cl = QP_C(0.0);
             co.cd = QP_C(0.0);
+            co.cm = QP_C(0.0);
         } else if (rec) {
             c->st |= s;
         }
@@ -213,6 +216,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         t.frr += fq * cfr * r;
         t.fx += fq * cfx;
         t.fxr += fq * cfx * r;
+        t.mp += fq * ch * co.cm;
         if (rec) {
             qp_real sg = rot->sigma[i] * QP_C(0.5) * u2 * dr * weight; /* sigma/2 U^2 dr per step */
             c->ct += sg * cfz;
@@ -233,6 +237,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
     bi->fzr = t.fzr * R * R;
     bi->frr = t.frr * R * R;
     bi->fxr = t.fxr * R * R;
+    bi->mp = t.mp * R;
 }
 
 /* dx/dpsi for the hub kind. x: articulated {b, b*, z, z*}; teeter stiff {bT, bT*};
@@ -264,6 +269,7 @@ static void derivs(fctx *c, unsigned k, qp_real cp, qp_real sp, const qp_real *x
             c->beta_h[k] = x[0];
             c->zeta_sum += zl * wgt;
             c->lag_moment_h[k] = ml;
+            c->pitch_moment_h[k] = b1.mp;
         }
         return;
     }
@@ -297,6 +303,8 @@ static void derivs(fctx *c, unsigned k, qp_real cp, qp_real sp, const qp_real *x
     if (rec) {
         c->beta_h[k] = bp + bt;
         c->zeta_sum += z1 * wgt;
+        c->pitch_moment_h[k] = b1.mp;
+        if (!soft) c->lag_moment_h[k] = QP_C(0.0);
     }
 }
 
@@ -633,7 +641,8 @@ static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsi
     ws->revolutions = (uint16_t)revs;
     for (unsigned k = 0; k < c->n_psi; k++) {
         ws->beta_hist[k] = c->beta_h[k];
-        ws->root_moment_hist[k] = c->lag_moment_h[k];
+        ws->lag_moment_hist_nm[k] = c->lag_moment_h[k];
+        ws->pitch_moment_hist_nm[k] = c->pitch_moment_h[k];
     }
     qp_forward_result o;
     memset(&o, 0, sizeof o);
@@ -659,12 +668,18 @@ static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsi
     o.ct_tpp = o.ct * cb - o.ch * sb;
     o.ch_tpp = o.ch * cb + o.ct * sb;
     o.lag_mean_rad = c->zeta_sum;
+    o.pitch_moment_min_nm = o.pitch_moment_max_nm = c->pitch_moment_h[0];
+    for (unsigned k = 0; k < c->n_psi; k++) {
+        o.pitch_moment_mean_nm += c->pitch_moment_h[k] / (qp_real)c->n_psi;
+        o.pitch_moment_min_nm = qp_min(o.pitch_moment_min_nm, c->pitch_moment_h[k]);
+        o.pitch_moment_max_nm = qp_max(o.pitch_moment_max_nm, c->pitch_moment_h[k]);
+    }
     o.ms_weight_type1 = op->inflow == QP_INFLOW_MANGLER_SQUIRE ? c->ms_w1 : QP_C(0.0);
     o.revolutions = (uint16_t)revs;
     o.inflow_iterations = (uint16_t)iters;
-    const qp_real *chk[12] = {&o.ct, &o.ch, &o.cy, &o.cq, &o.cmx, &o.cmy, &o.power_w, &o.power_induced_w,
-                              &o.power_profile_w, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad};
-    for (int i = 0; i < 12; i++)
+    const qp_real *chk[13] = {&o.ct, &o.ch, &o.cy, &o.cq, &o.cmx, &o.cmy, &o.power_w, &o.power_induced_w,
+                              &o.power_profile_w, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad, &o.pitch_moment_mean_nm};
+    for (int i = 0; i < 13; i++)
         if (!qp_finite(*chk[i])) {
             ws->warm = false;
             return fail(diag, "solution", QP_ERR_NO_SOLUTION);

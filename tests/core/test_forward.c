@@ -216,6 +216,60 @@ static void test_classical_flapping(void)
     (void)worst;
 }
 
+/* Blade root pitching moment with a constant section Cm: the mean over azimuth is
+ * q c^2 R Cm int (r^2 + mu^2/2) dr (U_P^2 adds lambda^2 and flapping terms, below 1 %), and the
+ * extremes sit on the advancing and retreating sides: q c^2 R Cm int (r +- mu)^2 dr. */
+static void test_pitch_moment(void)
+{
+    qp_rotor_def def;
+    memset(&def, 0, sizeof def);
+    def.n_blades = 4;
+    def.radius_m = 1.0f;
+    def.chord_m.n = 1;
+    def.chord_m.v[0] = 0.06f;
+    def.twist_deg.n = 1;
+    def.n_segments = 1;
+    def.segment_end_r[0] = 1.0f;
+    def.airfoil[0] = sine_table();
+    for (int k = 0; k < QP_TABLE_N_ALPHA; k++) s_cm[k] = -0.02f;
+    def.n_stations = 60;
+    qp_rotor rot;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
+    qp_hub_def hd;
+    memset(&hd, 0, sizeof hd);
+    hd.kind = QP_HUB_ARTICULATED;
+    hd.mass_m0_kg_m = (qp_real)(3 * 1.225 * 2 * PI * 0.06 / 8.0);
+    hd.no_lag = true;
+    qp_hub hub;
+    CHECK(qp_hub_init(&hd, &rot, &hub, &d) == QP_OK);
+    qp_forward_op op;
+    memset(&op, 0, sizeof op);
+    op.rotor_speed_rpm = (qp_real)(60.0 / (2 * PI) * 100.0); /* Omega R = 100 m/s */
+    CHECK(qp_atmosphere_isa(0, 0, &op.air, &d) == QP_OK);
+    op.inflow = QP_INFLOW_UNIFORM;
+    op.n_azimuth = 72;
+    op.collective_rad = (qp_real)(4 * D2R);
+    qp_forward_ws ws;
+    CHECK(qp_forward_ws_reset(&ws) == QP_OK);
+    for (int k = 0; k <= 2; k++) {
+        double mu = 0.15 * k;
+        op.speed_m_s = (qp_real)(mu * 100.0);
+        qp_forward_result r;
+        qp_status s = qp_forward_solve(&rot, &hub, &op, &ws, &r, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        double qc2 = 0.5 * (double)op.air.density_kg_m3 * 100.0 * 100.0 * 0.06 * 0.06 * -0.02;
+        double mean = qc2 * (1.0 / 3 + mu * mu / 2), adv = qc2 * (1.0 / 3 + mu + mu * mu), ret = qc2 * (1.0 / 3 - mu + mu * mu);
+        printf("  mu %.2f: pitching moment mean %.5f (%.5f), min %.5f (%.5f), max %.5f (%.5f) N m\n", mu,
+               (double)r.pitch_moment_mean_nm, mean, (double)r.pitch_moment_min_nm, adv, (double)r.pitch_moment_max_nm, ret);
+        CHECK_REL(r.pitch_moment_mean_nm, mean, 0.01);
+        CHECK_REL(r.pitch_moment_min_nm, adv, 0.01);
+        CHECK_REL(r.pitch_moment_max_nm, ret, 0.01);
+        CHECK_REL(ws.pitch_moment_hist_nm[op.n_azimuth / 4], adv, 0.01); /* psi = 90 deg: advancing */
+    }
+    for (int k = 0; k < QP_TABLE_N_ALPHA; k++) s_cm[k] = 0.0f;
+}
+
 /* Glauert's mean inflow tends to CT / (2 mu) at high speed. */
 static void test_glauert_high_speed(void)
 {
@@ -443,6 +497,7 @@ int main(void)
     QT_RUN(test_hover_continuity);
     QT_RUN(test_mangler_squire_mean);
     QT_RUN(test_classical_flapping);
+    QT_RUN(test_pitch_moment);
     QT_RUN(test_glauert_high_speed);
     QT_RUN(test_ch47_lateral_flapping);
     QT_RUN(test_zero_lag_damping);
