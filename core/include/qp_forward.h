@@ -153,8 +153,9 @@ QP_MUST_CHECK qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub
 
 /**
  * Mangler-Squire induced inflow at (r, psi) for a mix w1 of type I and 1 - w1 of type III, with
- * even harmonics up to n = 12 (1 % accuracy to r = 0.95). v = sqrt(mu^2 + mu_z^2); disk angle of
- * attack positive when the free stream passes down through the disk.
+ * even harmonics up to n = 14 (truncation error below 0.6 % of the mean inflow CT/(2V) to
+ * r = 0.95). v = sqrt(mu^2 + mu_z^2); disk angle of attack positive when the free stream passes
+ * down through the disk.
  * @return QP_OK, QP_ERR_NULL, QP_ERR_NONFINITE, QP_ERR_RANGE.
  */
 QP_MUST_CHECK qp_status qp_mangler_squire_inflow(qp_real ct, qp_real v, qp_real disk_aoa_rad, qp_real w1, qp_real r,

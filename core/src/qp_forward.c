@@ -8,7 +8,7 @@
 #define MAX_STATE 6
 #define SHOOT_MAX 6      /* Newton shooting iterations per inflow iteration */
 #define INFLOW_MAX 12    /* secant iterations on the momentum residual */
-#define MS_HARMONICS 12  /* Mangler-Squire: even harmonics up to n = 12 */
+#define MS_HARMONICS 14  /* Mangler-Squire: even harmonics up to n = 14 (truncation below 0.6 % of the mean inflow to r = 0.95) */
 
 #ifdef QP_REAL_DOUBLE
 #define SHOOT_TOL QP_C(1e-8)

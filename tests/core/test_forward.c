@@ -82,6 +82,51 @@ static void test_mangler_squire_mean(void)
     CHECK(qp_mangler_squire_inflow(NAN, 0.2f, 0.0f, 0.5f, 0.5f, 0.0f, &l) == QP_ERR_NONFINITE);
 }
 
+/* Mangler-Squire series written out to n = nmax (the issue's coefficients, double precision):
+ * lambda_i / (2 CT / V) for the mix w1 type I + (1 - w1) type III. */
+static double ms_series(double r, double psi, double X, double w1, int nmax)
+{
+    double nu = sqrt(fmax(1 - r * r, 0)), q = (1 - nu) / (1 + nu), s1 = sqrt(fmax(1 - nu * nu, 0));
+    double t1 = 0.75 * nu / 2 + (3 * PI / 16) * s1 * X * cos(psi); /* c0/2 + (-1)^1 c1 cos psi */
+    double t3 = 15.0 / 8 * nu * (1 - nu * nu) / 2 + (15 * PI / 256) * (5 - 9 * nu * nu) * s1 * X * cos(psi) -
+                (45 * PI / 256) * pow(1 - nu * nu, 1.5) * pow(X, 3) * cos(3 * psi);
+    for (int n = 2; n <= nmax; n += 2) {
+        double sg = ((n - 2) / 2) % 2 ? -1 : 1, qn = pow(q, n / 2.0) * pow(X, n), cn = cos(n * psi);
+        t1 += sg * 0.75 * ((n + nu) / (n * n - 1.0)) * qn * cn;
+        t3 += sg * 15.0 / 8 * (((n + nu) / (n * n - 1.0)) * ((9 * nu * nu + n * n - 6) / (n * n - 9.0)) + 3 * nu / (n * n - 9.0)) *
+              qn * cn;
+    }
+    return w1 * t1 + (1 - w1) * t3;
+}
+
+/* Harmonics kept (even n <= 14): against 400 harmonics the truncation error stays below 1 % of
+ * the mean inflow CT/(2V) out to r = 0.95 (largest for type III with the disk edgewise). */
+static void test_mangler_squire_harmonics(void)
+{
+    const double ct = 0.008, v = 0.2;
+    double worst = 0;
+    bool all_ok = true;
+    for (int t = 0; t < 2; t++) {
+        for (int ia = 0; ia < 3; ia++) {
+            double aoa = (ia == 0 ? 0.0 : ia == 1 ? 2.0 : 10.0) * D2R, sa = sin(aoa), X = sqrt((1 - sa) / (1 + sa));
+            for (int i = 1; i <= 95; i++) {
+                double r = i / 100.0;
+                for (int j = 0; j < 180; j++) {
+                    double psi = 2 * PI * j / 180;
+                    qp_real l;
+                    all_ok = all_ok && qp_mangler_squire_inflow((qp_real)ct, (qp_real)v, (qp_real)aoa, (qp_real)t, (qp_real)r,
+                                                                (qp_real)psi, &l) == QP_OK;
+                    double ref = 2 * ct / v * ms_series(r, psi, X, t, 400);
+                    worst = fmax(worst, fabs(l - ref) / (ct / (2 * v)));
+                }
+            }
+        }
+    }
+    printf("  Mangler-Squire, even harmonics to n = 14: largest error %.2f %% of the mean inflow (r <= 0.95)\n", 100 * worst);
+    CHECK(all_ok);
+    CHECK(worst < 0.01);
+}
+
 /* A test table: Cl = 2 pi sin(alpha), Cd tiny: linear lift near 0 and the reverse-flow lift that
  * the classical closed forms imply (U_T^2 theta - U_P U_T with U_T < 0). */
 static float s_cl[QP_TABLE_N_ALPHA], s_cd[QP_TABLE_N_ALPHA], s_cm[QP_TABLE_N_ALPHA];
@@ -496,6 +541,7 @@ int main(void)
 {
     QT_RUN(test_hover_continuity);
     QT_RUN(test_mangler_squire_mean);
+    QT_RUN(test_mangler_squire_harmonics);
     QT_RUN(test_classical_flapping);
     QT_RUN(test_pitch_moment);
     QT_RUN(test_glauert_high_speed);
