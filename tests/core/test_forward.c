@@ -188,6 +188,51 @@ static void classical_flap_exact(double g, double th, double lam, double mu, dou
     *b1s = 2 * as / n;
 }
 
+/* The same linear flap equation solved by harmonic balance with H harmonics (Galerkin on
+ * 1, cos n psi, sin n psi, n <= H; the equation is linear, so one dense solve). H = 1 is the
+ * closed forms' derivation; large H converges to the exact periodic solution. */
+static void classical_flap_balance(double g, double th, double lam, double mu, int H, double *b0, double *b1c, double *b1s)
+{
+    enum { HMAX = 8, M = 2 * HMAX + 1, NQ = 720 };
+    double A[M][M + 1];
+    int m = 2 * H + 1;
+    memset(A, 0, sizeof A);
+    for (int q = 0; q < NQ; q++) {
+        double p = 2 * PI * q / NQ, sp = sin(p), cp = cos(p);
+        double damp = g / 2 * (0.25 + mu * sp / 3), stiff = 1 + g / 2 * mu * cp * (1.0 / 3 + mu * sp / 2);
+        double f = g / 2 * (th * (0.25 + 2 * mu * sp / 3 + mu * mu * sp * sp / 2) - lam * (1.0 / 3 + mu * sp / 2));
+        double phi[M], dphi[M], ddphi[M];
+        phi[0] = 1, dphi[0] = 0, ddphi[0] = 0;
+        for (int n = 1; n <= H; n++) {
+            double cn = cos(n * p), sn = sin(n * p);
+            phi[2 * n - 1] = cn, dphi[2 * n - 1] = -n * sn, ddphi[2 * n - 1] = -n * n * cn;
+            phi[2 * n] = sn, dphi[2 * n] = n * cn, ddphi[2 * n] = -n * n * sn;
+        }
+        for (int i = 0; i < m; i++) {
+            for (int j = 0; j < m; j++) A[i][j] += phi[i] * (ddphi[j] + damp * dphi[j] + stiff * phi[j]);
+            A[i][m] += phi[i] * f;
+        }
+    }
+    for (int c = 0; c < m; c++) { /* Gauss-Jordan with partial pivoting */
+        int pr = c;
+        for (int r = c + 1; r < m; r++)
+            if (fabs(A[r][c]) > fabs(A[pr][c])) pr = r;
+        for (int k = 0; k <= m; k++) {
+            double t = A[c][k];
+            A[c][k] = A[pr][k];
+            A[pr][k] = t;
+        }
+        for (int r = 0; r < m; r++) {
+            if (r == c) continue;
+            double fct = A[r][c] / A[c][c];
+            for (int k = c; k <= m; k++) A[r][k] -= fct * A[c][k];
+        }
+    }
+    *b0 = A[0][m] / A[0][0];
+    *b1c = A[1][m] / A[1][1];
+    *b1s = A[2][m] / A[2][2];
+}
+
 /* Rigid articulated blade, no hinge offset, uniform inflow, no losses: flapping against the
  * closed forms (Leishman, psi = 0 aft): beta0 = gamma/8 [theta0 (1 + mu^2) - 4/3 lambda],
  * beta1c = (-8/3 mu theta0 + 2 mu lambda) / (1 - mu^2/2), beta1s = -4/3 mu beta0 / (1 + mu^2/2). */
@@ -256,6 +301,18 @@ static void test_classical_flapping(void)
         CHECK_REL(r.coning_rad, e0, 0.01);
         CHECK_REL(r.beta_1c_rad, e1c, 0.01);
         CHECK_REL(r.beta_1s_rad, e1s, 0.01);
+        /* where the closed forms' beta_1s error comes from: they are exactly the one-harmonic
+         * balance of this equation, and the balance with 8 harmonics is the exact solution */
+        double h0, h1c, h1s, g0, g1c, g1s;
+        classical_flap_balance(gamma, th, lam, m, 1, &h0, &h1c, &h1s);
+        classical_flap_balance(gamma, th, lam, m, 8, &g0, &g1c, &g1s);
+        printf("         harmonic balance: 1 harmonic beta1s %.4f deg (closed form %+.1e rel.), 8 harmonics %.4f deg\n",
+               h1s / D2R, b1s / h1s - 1, g1s / D2R);
+        CHECK_REL(b0, h0, 1e-6);
+        CHECK_REL(b1c, h1c, 1e-6);
+        CHECK_REL(b1s, h1s, 1e-6);
+        CHECK_REL(g1s, e1s, 1e-4);
+        CHECK_REL(g1c, e1c, 1e-4);
         worst = fmax(worst, fabs(r.beta_1c_rad / b1c - 1));
     }
     (void)worst;
