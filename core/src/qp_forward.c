@@ -499,6 +499,39 @@ static void keep_loads(const fctx *c, qp_forward_ws *ws, qp_real *lag, qp_real *
     }
 }
 
+/* Whether the loads that lag by one revolution (the tip-loss angles; CT and the hub moments for
+ * Pitt-Peters with moments; the thrust distribution for Mangler-Squire) have settled: the
+ * recorded revolution's values against those it was evaluated with. A solution is only
+ * converged once they have, or it would depend on the path that led to it. */
+#ifdef QP_REAL_DOUBLE
+#define LAG_TOL QP_C(1e-6)
+#else
+#define LAG_TOL QP_C(2e-4)
+#endif
+static bool loads_settled(const fctx *c, const qp_forward_ws *ws, const qp_real *lag, const qp_real *dct, bool have_dct)
+{
+    const qp_forward_op *op = c->op;
+    qp_real ct = qp_max(qp_fabs(c->ct), QP_C(1e-5));
+    if (op->inflow == QP_INFLOW_PITT_PETERS_MOMENTS) {
+        if (qp_fabs(c->ct - lag[0]) > LAG_TOL * ct || qp_fabs(c->cmx - lag[1]) > LAG_TOL * ct ||
+            qp_fabs(c->cmy - lag[2]) > LAG_TOL * ct)
+            return false;
+    }
+    if (op->inflow == QP_INFLOW_MANGLER_SQUIRE) {
+        if (!have_dct) return false;
+        qp_real m = QP_C(0.0), d = QP_C(0.0);
+        for (unsigned i = 0; i < c->rot->n; i++) {
+            m = qp_max(m, qp_fabs(c->dct_r[i]));
+            d = qp_max(d, qp_fabs(c->dct_r[i] - dct[i]));
+        }
+        if (d > LAG_TOL * qp_max(m, QP_C(1e-9))) return false;
+    }
+    if (op->tip_loss)
+        for (unsigned i = 0; i < c->rot->n; i++)
+            if (qp_fabs(c->phi_sum[i] - ws->phi_avg[i]) > LAG_TOL * qp_max(qp_fabs(ws->phi_avg[i]), QP_C(0.01))) return false;
+    return true;
+}
+
 /* One recorded revolution from x0 at mean inflow l0: inflow parameters set from l0 and the
  * lagged loads (ct, cmx, cmy, dct), accumulators reset. Returns the momentum residual. */
 static qp_status eval_rev(fctx *c, const qp_real *x0, qp_real l0, const qp_real *lag, const qp_real *dct, qp_real *x1,
@@ -747,13 +780,20 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
             return fail(diag, "solution", QP_ERR_NO_SOLUTION);
         }
         gnorm = gmax + QP_C(10.0) * qp_fabs(gm);
+        bool conv = gmax < SHOOT_TOL && qp_fabs(gm) < INFLOW_TOL;
+        bool settled = conv && loads_settled(&c, ws, lag, dct, have_dct);
         /* the recorded revolution's loads shape the next inflow and tip loss */
         keep_loads(&c, ws, lag, dct);
         have_dct = true;
-        if (gmax < SHOOT_TOL && qp_fabs(gm) < INFLOW_TOL) {
+        if (settled) {
             warn |= s;
             done = true;
             break;
+        }
+        if (conv && it < SHOOT_MAX + 3) {
+            /* converged with loads that have moved since: once more with the new ones */
+            update_tip_loss(&c, ws);
+            continue;
         }
         if (it == SHOOT_MAX + 3) break;
         update_tip_loss(&c, ws);
@@ -972,9 +1012,16 @@ static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *h
         }
         have_eval = false;
         if (conv < QP_C(1.0)) {
+            bool settled = loads_settled(&c, ws, lag, dct, have_dct);
             keep_loads(&c, ws, lag, dct);
-            ok = true;
-            break;
+            have_dct = true;
+            if (settled) {
+                ok = true;
+                break;
+            }
+            /* converged with loads that have moved since: once more with the new ones */
+            update_tip_loss(&c, ws);
+            continue;
         }
         if (nrm >= QP_HUGE) break;
         bool reuse = !fresh && have_j;
@@ -1083,7 +1130,7 @@ static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *h
         st_y = s;
         have_eval = true;
     }
-    if (!ok && have_eval && conv < QP_C(1.0)) { /* the last step converged */
+    if (!ok && have_eval && conv < QP_C(1.0) && loads_settled(&c, ws, lag, dct, have_dct)) { /* the last step converged */
         keep_loads(&c, ws, lag, dct);
         ok = true;
     }
