@@ -138,11 +138,11 @@ typedef enum {
  * the periodicity, momentum and trim residuals together. Finite-difference Jacobian (n_state + 1
  * + controls revolutions, at most 3 times), Broyden updates, the Jacobian kept in the workspace
  * for the next trim; steps bounded (3 deg of control) and damped; at most 16 iterations.
- * Where it does not converge, or finds thrust not rising with collective (blade stall), the
- * nested trim runs: Newton on the controls over converged periodic solves (finite differences,
+ * Where it does not converge, or finds thrust not rising with collective (blade stall), and
+ * always for QP_TRIM_COLLECTIVE, the nested trim runs: Newton on the controls over converged periodic solves (finite differences,
  * then Broyden; steps bounded to 3 deg; on the stalled side the collective steps down 3 deg), at
- * most 20 iterations. Worst case about 4 + 3 (n + 1) + 64 revolutions for the coupled part,
- * plus the nested trim. Counts in out->trim_iterations, trim_solves (a coupled trim counts as
+ * most 20 iterations. Worst case 4 + 3 n + 80 revolutions for the coupled part (n = n_state + 1
+ * + controls <= 10), plus the nested trim. Counts in out->trim_iterations, trim_solves (a coupled trim counts as
  * one solve) and trim_revolutions (both parts).
  * @return as qp_forward_solve, plus QP_WARN_NOT_CONVERGED with the best state on failure.
  *         The trimmed controls are written back to *op.

@@ -963,7 +963,7 @@ static qp_real thrust_slope(const qp_forward_ws *ws, unsigned nz)
  * and the trim converge together instead of one inside the other. Finite-difference Jacobian
  * (n = n_state + 1 + controls revolutions; at most COUPLED_FD_MAX of them), Broyden updates in
  * between, the Jacobian kept for the next trim. Worst case COLD_MARCH + COUPLED_FD_MAX n +
- * 4 COUPLED_IT_MAX revolutions. Returns with *done false (workspace state restored) where it
+ * 5 COUPLED_IT_MAX revolutions (n <= 10: 114). Returns with *done false (workspace state restored) where it
  * does not converge, stalls (thrust not rising with collective) or leaves the control range:
  * the caller then trims with nested solves, which has the stall safeguards.
  */
@@ -987,7 +987,6 @@ static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *h
     ctx_attach(&c, ws);
     unsigned ns = c.n_state, nz = ns + 1, n = nz + t->nu, revs = 0, it = 0;
     const unsigned ld = (unsigned)(sizeof ws->jac[0] / sizeof ws->jac[0][0]);
-    (void)diag;
     uint8_t tag = (uint8_t)(1u + (unsigned)t->mode);
     qp_real y[NUNK], F[NUNK], conv = QP_HUGE, nrm = QP_HUGE, lag[3] = {QP_C(2.0) * ws->lambda0 * ws->lambda0, QP_C(0.0), QP_C(0.0)};
     qp_real dct[QP_MAX_STATIONS], w1 = ws->ms_w1;
@@ -1055,10 +1054,9 @@ static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *h
         }
         /* thrust must rise with collective; otherwise (blade stall) the nested trim takes over */
         if (!(ws->jac[nz][nz] > QP_C(0.0)) || !(thrust_slope(ws, nz) > QP_C(0.0))) {
-            if (reuse) {
+            if (reuse) { /* refresh at y, evaluated again with the loads just kept */
                 fresh = true;
                 have_j = false;
-                have_eval = true;
                 continue;
             }
             break;
@@ -1069,10 +1067,9 @@ static QP_NOINLINE qp_status trim_coupled(const qp_rotor *rotor, const qp_hub *h
             for (unsigned j = 0; j < n; j++) A[m][j] = ws->jac[m][j];
         }
         if (!qp_solve_dense(n, &A[0][0], NUNK, step)) {
-            if (reuse) {
+            if (reuse) { /* refresh at y, evaluated again with the loads just kept */
                 fresh = true;
                 have_j = false;
-                have_eval = true;
                 continue;
             }
             break;
@@ -1188,7 +1185,11 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
     trim_spec spec = {mode, nu, {off[0], off[1], off[2]}, ct_t, alpha_tpp_rad, tol_ct, tol_b};
     unsigned c_revs = 0, c_iters = 0;
     bool c_done = false;
-    s = trim_coupled(rotor, hub, &o, &spec, ws, &r, diag, &c_revs, &c_iters, &c_done);
+    /* A collective-only trim (the tail rotor) stays nested: one control and a two-state teeter
+     * make it cheap, and the nested stall guard keeps it on the first rising branch of the thrust
+     * curve, where low-Reynolds-number post-stall table data can make thrust rise again at a
+     * much higher collective (a coupled step can jump the dip between the two) */
+    if (mode != QP_TRIM_COLLECTIVE) s = trim_coupled(rotor, hub, &o, &spec, ws, &r, diag, &c_revs, &c_iters, &c_done);
     if (QP_IS_ERROR(s)) return s;
     if (c_done) {
         r.trim_iterations = (uint16_t)c_iters;
