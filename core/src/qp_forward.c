@@ -189,7 +189,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         qp_real lam = inflow_at(c, i, k);
         qp_real up = c->mu_z + lam + (r - e_fl) * dbeta + c->mu_x * beta * cp;
         qp_real ut = r + c->mu_x * sp - (r - e_ll) * dzeta;
-        qp_real phi = qp_atan2(up, ut);
+        qp_real phi = qp_atan2_fast(up, ut);
         qp_real u2 = up * up + ut * ut, u = qp_sqrt(u2);
         qp_coeffs co;
         qp_status s = qp_airfoil_coeffs(rot->airfoil[i], theta_c + rot->twist_rad[i] - phi,
