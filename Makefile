@@ -151,11 +151,11 @@ FW_LD     = -T hal/stm32f405/stm32f405.ld -nostartfiles -Wl,--gc-sections -specs
             -Wl,-Map=$(FW_DIR)/$(1).map
 .PHONY: firmware firmware-test
 firmware: $(FW_DIR)/qoptr-f405.elf
-$(FW_DIR)/qoptr-f405.elf: $(FW_SRC) $(wildcard core/include/*.h hal/*.h firmware/*.h hal/stm32f405/*.h) hal/stm32f405/stm32f405.ld
+$(FW_DIR)/qoptr-f405.elf: $(FW_SRC) $(wildcard core/include/*.h core/src/*.h hal/*.h firmware/*.h hal/stm32f405/*.h) hal/stm32f405/stm32f405.ld
 	@mkdir -p $(FW_DIR)
 	$(FW_CC) $(FW_FLAGS) -o $@ $(FW_SRC) $(call FW_LD,qoptr-f405) -lm
 	@arm-none-eabi-size $@
-$(FW_DIR)/qoptr-f405-test.elf: $(FW_SRC) $(wildcard core/include/*.h hal/*.h firmware/*.h hal/stm32f405/*.h) hal/stm32f405/stm32f405.ld
+$(FW_DIR)/qoptr-f405-test.elf: $(FW_SRC) $(wildcard core/include/*.h core/src/*.h hal/*.h firmware/*.h hal/stm32f405/*.h) hal/stm32f405/stm32f405.ld
 	@mkdir -p $(FW_DIR)
 	$(FW_CC) $(FW_FLAGS) -DQP_FW_TEST -o $@ $(FW_SRC) $(call FW_LD,qoptr-f405-test) -lm
 
