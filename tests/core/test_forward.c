@@ -186,6 +186,33 @@ static const qp_airfoil_table *sine_table(void)
     return &s_tab;
 }
 
+/* The closed forms' rotor: 4 rectangular untwisted blades of 0.06 m chord from the hub (R = 1 m),
+ * the sine table, 60 stations; a centrally hinged rigid flapping blade (no lag) whose uniform
+ * mass gives Lock number gamma at sea level (I_b = m R^3 / 3). */
+static void classical_rotor(double gamma, qp_rotor *rot, qp_hub *hub)
+{
+    qp_rotor_def def;
+    memset(&def, 0, sizeof def);
+    def.n_blades = 4;
+    def.radius_m = 1.0f;
+    def.root_cutout_m = 0.0f;
+    def.chord_m.n = 1;
+    def.chord_m.v[0] = 0.06f;
+    def.twist_deg.n = 1;
+    def.n_segments = 1;
+    def.segment_end_r[0] = 1.0f;
+    def.airfoil[0] = sine_table();
+    def.n_stations = 60;
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&def, rot, &d) == QP_OK);
+    qp_hub_def hd;
+    memset(&hd, 0, sizeof hd);
+    hd.kind = QP_HUB_ARTICULATED;
+    hd.mass_m0_kg_m = (qp_real)(3 * 1.225 * 2 * PI * 0.06 / gamma);
+    hd.no_lag = true; /* rigid flapping blade: the closed forms have no lag */
+    CHECK(qp_hub_init(&hd, rot, hub, &d) == QP_OK);
+}
+
 /* The classical linear flap equation of a centrally hinged blade in uniform inflow (the closed
  * forms' own model, Lock number g, collective th, inflow lam, advance ratio mu),
  *   beta'' + g/2 (1/4 + mu s/3) beta' + [1 + g/2 mu c (1/3 + mu s/2)] beta
@@ -270,29 +297,11 @@ static void classical_flap_balance(double g, double th, double lam, double mu, i
  * beta1c = (-8/3 mu theta0 + 2 mu lambda) / (1 - mu^2/2), beta1s = -4/3 mu beta0 / (1 + mu^2/2). */
 static void test_classical_flapping(void)
 {
-    qp_rotor_def def;
-    memset(&def, 0, sizeof def);
-    def.n_blades = 4;
-    def.radius_m = 1.0f;
-    def.root_cutout_m = 0.0f;
-    def.chord_m.n = 1;
-    def.chord_m.v[0] = 0.06f;
-    def.twist_deg.n = 1;
-    def.n_segments = 1;
-    def.segment_end_r[0] = 1.0f;
-    def.airfoil[0] = sine_table();
-    def.n_stations = 60;
     qp_rotor rot;
-    qp_diag d = {0};
-    CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
-    qp_hub_def hd;
-    memset(&hd, 0, sizeof hd);
-    hd.kind = QP_HUB_ARTICULATED;
-    const double gamma = 8.0, ib = 1.225 * 2 * PI * 0.06 / gamma;
-    hd.mass_m0_kg_m = (qp_real)(3 * ib); /* uniform blade from the hub: I_b = m R^3 / 3 */
-    hd.no_lag = true; /* rigid flapping blade: the closed forms have no lag */
     qp_hub hub;
-    CHECK(qp_hub_init(&hd, &rot, &hub, &d) == QP_OK);
+    qp_diag d = {0};
+    const double gamma = 8.0;
+    classical_rotor(gamma, &rot, &hub);
     CHECK_REL(hub.lock_number_ref, gamma, 1e-3);
     qp_forward_op op;
     memset(&op, 0, sizeof op);
@@ -355,28 +364,11 @@ static void test_classical_flapping(void)
  * extremes sit on the advancing and retreating sides: q c^2 R Cm int (r +- mu)^2 dr. */
 static void test_pitch_moment(void)
 {
-    qp_rotor_def def;
-    memset(&def, 0, sizeof def);
-    def.n_blades = 4;
-    def.radius_m = 1.0f;
-    def.chord_m.n = 1;
-    def.chord_m.v[0] = 0.06f;
-    def.twist_deg.n = 1;
-    def.n_segments = 1;
-    def.segment_end_r[0] = 1.0f;
-    def.airfoil[0] = sine_table();
-    for (int k = 0; k < QP_TABLE_N_ALPHA; k++) s_cm[k] = -0.02f;
-    def.n_stations = 60;
     qp_rotor rot;
-    qp_diag d = {0};
-    CHECK(qp_rotor_init(&def, &rot, &d) == QP_OK);
-    qp_hub_def hd;
-    memset(&hd, 0, sizeof hd);
-    hd.kind = QP_HUB_ARTICULATED;
-    hd.mass_m0_kg_m = (qp_real)(3 * 1.225 * 2 * PI * 0.06 / 8.0);
-    hd.no_lag = true;
     qp_hub hub;
-    CHECK(qp_hub_init(&hd, &rot, &hub, &d) == QP_OK);
+    qp_diag d = {0};
+    classical_rotor(8.0, &rot, &hub);
+    for (int k = 0; k < QP_TABLE_N_ALPHA; k++) s_cm[k] = -0.02f; /* after sine_table() has filled it */
     qp_forward_op op;
     memset(&op, 0, sizeof op);
     op.rotor_speed_rpm = (qp_real)(60.0 / (2 * PI) * 100.0); /* Omega R = 100 m/s */
