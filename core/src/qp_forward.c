@@ -669,8 +669,6 @@ static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsi
     ws->lambda0 = c->lambda0;
     ws->ms_w1 = c->ms_w1;
     ws->warm = true;
-    qp_real b0, b1s;
-    flap_fit(c, &b0, &ws->beta_1c_rad, &b1s);
     ws->revolutions = (uint16_t)revs;
     for (unsigned k = 0; k < c->n_psi; k++) {
         ws->beta_hist[k] = c->beta_h[k];
@@ -696,6 +694,7 @@ static qp_status finish(const fctx *c, qp_forward_ws *ws, const qp_real *z, unsi
     o.power_profile_w = c->cpo * pref;
     o.thrust_n = o.ct * c->rho * area * c->vt * c->vt;
     flap_fit(c, &o.coning_rad, &o.beta_1c_rad, &o.beta_1s_rad);
+    ws->beta_1c_rad = o.beta_1c_rad;
     o.alpha_tpp_rad = op->shaft_angle_rad + o.beta_1c_rad;
     qp_real cb = qp_cos(o.beta_1c_rad), sb = qp_sin(o.beta_1c_rad);
     o.ct_tpp = o.ct * cb - o.ch * sb;
