@@ -21,6 +21,14 @@ static rotor_file load(const char *path)
     return rf;
 }
 
+/* The rotor and hub of a rotor file (both must validate). */
+static void init_rotor(const rotor_file *rf, qp_rotor *rot, qp_hub *hub)
+{
+    qp_diag d = {0};
+    CHECK(qp_rotor_init(&rf->def, rot, &d) == QP_OK);
+    CHECK(qp_hub_init(&rf->hub, rot, hub, &d) == QP_OK);
+}
+
 static qp_forward_op op_from(const rotor_file *rf)
 {
     qp_forward_op op;
@@ -41,8 +49,7 @@ static void test_hover_continuity(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     qp_hover_ws hws;
     CHECK(qp_hover_ws_reset(&hws) == QP_OK);
     qp_hover_result h;
@@ -403,8 +410,7 @@ static void test_glauert_high_speed(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     qp_forward_op op = op_from(&rf);
     op.inflow = QP_INFLOW_GLAUERT;
     op.speed_m_s = 40.0f;
@@ -426,8 +432,7 @@ static void test_ch47_lateral_flapping(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     double vt = 1574 * PI / 30 * 0.83, thrust = 0.08 * 0.0892 * rf.op.air.density_kg_m3 * PI * 0.83 * 0.83 * vt * vt;
     double b1s[3];
     qp_inflow_model m[3] = {QP_INFLOW_UNIFORM, QP_INFLOW_DREES, QP_INFLOW_PITT_PETERS};
@@ -454,8 +459,7 @@ static void test_zero_lag_damping(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     qp_forward_op op = op_from(&rf);
     op.speed_m_s = 20.0f;
     op.collective_rad = (qp_real)(8 * D2R);
@@ -477,8 +481,7 @@ static void test_trim_robust_and_warm(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     double drag = 0.5 * rf.op.air.density_kg_m3 * 144.0 * 0.04, w = 82.42;
     qp_real t = (qp_real)sqrt(w * w + drag * drag), a = (qp_real)atan2(drag, w);
     const int naz[] = {24, 32, 36, 40, 48};
@@ -525,8 +528,7 @@ static void test_forward_robustness(void)
     qp_rotor rot;
     qp_hub hub;
     qp_diag d = {0};
-    CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-    CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+    init_rotor(&rf, &rot, &hub);
     const float bad[5] = {NAN, INFINITY, -1.0f, 1e30f, 0.0f};
     int failures = 0;
     for (int f = 0; f < 6; f++)
@@ -587,8 +589,7 @@ static void test_trim_consistent(void)
         qp_rotor rot;
         qp_hub hub;
         qp_diag d;
-        CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK);
-        CHECK(qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+        init_rotor(&rf, &rot, &hub);
         qp_forward_op op = op_from(&rf);
         op.n_azimuth = (uint8_t)cases[k].n_psi;
         op.speed_m_s = (qp_real)cases[k].speed;
