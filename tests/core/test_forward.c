@@ -727,6 +727,49 @@ static void test_trim_consistent(void)
  * returns the first thrust maximum with QP_WARN_STALL, as the hover trim does: finite, positive
  * power, and half a degree less collective gives less thrust; half a degree more gives less
  * thrust or leaves the blade model (negative power or a mean lag beyond 30 deg). */
+/* Beyond stall the outcome must not hang on the last bit of a hub parameter: the rotor file's
+ * reader computes lag_hinge_r in float (1 ulp from the fixture's), and a trim that took one
+ * Newton step past stall onto a post-stall branch once returned -4,667 W at 103 deg mean lag,
+ * not converged, no stall bit. Over neighbouring hubs (-1..+2 ulp), speeds and thrusts past the
+ * maximum, every trim ends with the stall warning at non-negative power, its mean lag within
+ * the model's 30 deg. */
+static void test_stall_perturbed_hubs(void)
+{
+    int bad = 0, n = 0;
+    for (int ulp = -1; ulp <= 2; ulp++)
+        for (int k = 0; k < 2; k++)
+            for (int j = 0; j < 3; j++) {
+                fx_rotor rf = fixture(fx_baseline_700);
+                for (int u = 0; u < (ulp < 0 ? -ulp : ulp); u++)
+#ifdef QP_REAL_DOUBLE
+                    rf.hub.lag_hinge_r = nextafter(rf.hub.lag_hinge_r, ulp > 0 ? 1.0 : 0.0);
+#else
+                    rf.hub.lag_hinge_r = nextafterf(rf.hub.lag_hinge_r, ulp > 0 ? 1.0f : 0.0f);
+#endif
+                qp_rotor rot;
+                qp_hub hub;
+                qp_diag d = {0};
+                init_rotor(&rf, &rot, &hub);
+                qp_forward_op op = op_from(&rf);
+                op.speed_m_s = k ? 12.0f : 4.0f;
+                const qp_real thrust_n = (qp_real)(600 * (j + 1));
+                qp_forward_ws ws;
+                CHECK(qp_forward_ws_reset(&ws) == QP_OK);
+                qp_forward_result r;
+                qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, thrust_n, 0.0f, &ws, &r, &d);
+                bool ok = s > 0 && (s & QP_WARN_STALL) && isfinite(r.power_w) && r.power_w >= 0 &&
+                          fabs(r.lag_mean_rad) <= 30 * D2R && r.thrust_n < thrust_n;
+                if (!ok)
+                    printf("  %+d ulp, %.0f m/s, %.0f N: status %d, %.1f N, %.1f W, mean lag %.1f deg\n", ulp,
+                           (double)op.speed_m_s, (double)thrust_n, (int)s, (double)r.thrust_n, (double)r.power_w,
+                           r.lag_mean_rad / D2R);
+                bad += !ok;
+                n++;
+            }
+    printf("  %d of %d trims beyond stall outside the rule\n", bad, n);
+    CHECK(bad == 0);
+}
+
 static void test_stall_beyond_maximum(void)
 {
     fx_rotor rf = fixture(fx_baseline_700);
@@ -820,6 +863,7 @@ int main(void)
     QT_RUN(test_trim_consistent);
     QT_RUN(test_forward_robustness);
     QT_RUN(test_stall_beyond_maximum);
+    QT_RUN(test_stall_perturbed_hubs);
     QT_RUN(test_pitt_peters_moments_resolve);
     return qt_done();
 }

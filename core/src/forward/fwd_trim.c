@@ -69,10 +69,16 @@ static qp_status nt_jacobian(ntrim *n, const qp_real res[3])
     return QP_OK;
 }
 
-/* Thrust coefficient at collective x, the other controls as in n->o (warm solve in n->ws). A
- * state beyond stall with negative shaft power or a mean lag angle beyond STALL_LAG_MAX is
- * outside the blade model (the blades lag past any stop, the in-plane forces turn over) and
- * counts as no thrust. */
+/* A state beyond stall with negative shaft power or a mean lag angle beyond STALL_LAG_MAX is
+ * outside the blade model (the blades lag past any stop, the in-plane forces turn over): no trim
+ * may end there. */
+static bool nt_outside(const qp_forward_result *r)
+{
+    return !(r->power_w >= QP_C(0.0)) || !(qp_fabs(r->lag_mean_rad) <= STALL_LAG_MAX);
+}
+
+/* Thrust coefficient at collective x, the other controls as in n->o (cold solve in n->ws); a
+ * state outside the blade model counts as no thrust. */
 static qp_status nt_ct_at(ntrim *n, qp_real x, qp_forward_result *r, qp_real *ct)
 {
     qp_forward_op p = n->o;
@@ -84,7 +90,7 @@ static qp_status nt_ct_at(ntrim *n, qp_real x, qp_forward_result *r, qp_real *ct
     if (QP_IS_ERROR(s)) return s;
     s = nt_solve(n, &p, n->ws, r, res);
     if (QP_IS_ERROR(s)) return s;
-    *ct = r->power_w >= QP_C(0.0) && qp_fabs(r->lag_mean_rad) <= STALL_LAG_MAX ? r->ct : -QP_HUGE;
+    *ct = nt_outside(r) ? -QP_HUGE : r->ct;
     return s;
 }
 
@@ -138,6 +144,36 @@ static qp_status nt_max_thrust(ntrim *n, qp_real x_lo, qp_forward_result *r, qp_
 }
 
 /*
+ * Past blade stall (thrust falls with collective) or outside the blade model at the current
+ * controls. Short of the target, or outside: the maximum thrust over collective, searched once;
+ * when it falls short of the target the trim ends there with QP_WARN_STALL (returns true, status
+ * in *st). Otherwise the collective steps back (1 deg below a reachable maximum, else 3 deg) and
+ * the trim goes on (returns false).
+ */
+static bool nt_stalled(ntrim *n, const qp_real res[3], bool outside, bool *searched, qp_forward_result *r,
+                       qp_status *st)
+{
+    n->ws->trim_jac_mode = 0;
+    if ((res[0] < QP_C(0.0) || outside) && !*searched) {
+        qp_real ct_max;
+        *searched = true;
+        qp_status s = nt_max_thrust(n, qp_min(n->start_collective_rad, QP_C(12.0) * QP_DEG), r, &ct_max);
+        *st = s;
+        if (QP_IS_ERROR(s)) return true;
+        if (ct_max - n->t->ct_t <= -n->t->tol_ct) {
+            /* no state of the search within the model: say so */
+            *st = ct_max <= -QP_HUGE ? s | QP_WARN_STALL | QP_WARN_NOT_CONVERGED : (s & ~QP_WARN_NOT_CONVERGED) | QP_WARN_STALL;
+            return true;
+        }
+        /* the maximum reaches the target after all: trim on its rising side */
+        n->o.collective_rad -= QP_C(1.0) * QP_DEG;
+        return false;
+    }
+    n->o.collective_rad -= QP_C(3.0) * QP_DEG;
+    return false;
+}
+
+/*
  * Nested trim from the controls in n->o: Newton on the controls over converged periodic solves
  * (finite differences, then Broyden; steps bounded to 3 deg), at most NESTED_IT_MAX iterations.
  * On the stalled side of the thrust curve above the target the collective steps down 3 deg;
@@ -162,9 +198,17 @@ static qp_status nt_iterate(ntrim *n, qp_forward_result *r, unsigned *iters)
         s = nt_solve(n, &n->o, ws, r, res);
         if (QP_IS_ERROR(s)) return s;
         best_st = s;
-        if (qp_fabs(res[0]) < t->tol_ct && qp_fabs(res[1]) < t->tol_b && qp_fabs(res[2]) < t->tol_b) {
+        bool outside = nt_outside(r);
+        if (!outside && qp_fabs(res[0]) < t->tol_ct && qp_fabs(res[1]) < t->tol_b && qp_fabs(res[2]) < t->tol_b) {
             *iters = it;
             return s;
+        }
+        if (outside) { /* a step went past stall onto a branch the blade model does not cover */
+            *iters = it;
+            if (nt_stalled(n, res, true, &searched, r, &s)) return s;
+            have_j = false;
+            first = true;
+            continue;
         }
         qp_real nrm = qp_fabs(res[0]) / t->tol_ct + qp_fabs(res[1]) / t->tol_b + qp_fabs(res[2]) / t->tol_b;
         if (have_j && !first) {
@@ -193,27 +237,11 @@ static qp_status nt_iterate(ntrim *n, qp_forward_result *r, unsigned *iters)
             for (unsigned j = 0; j < nu; j++) ws->trim_jac[m][j] = n->J[m][j];
         ws->trim_jac_mode = tag;
         if (!(n->J[0][0] > QP_C(0.0))) {
-            /* thrust does not rise with collective: past blade stall. Newton would climb further
-             * up the stalled branch. Short of the target: the maximum thrust, once; above it:
-             * step the collective down and start afresh. */
+            /* thrust does not rise with collective: past blade stall (Newton would climb further
+             * up the stalled branch) */
+            *iters = it;
+            if (nt_stalled(n, res, false, &searched, r, &s)) return s;
             have_j = false;
-            ws->trim_jac_mode = 0;
-            if (res[0] < QP_C(0.0) && !searched) {
-                qp_real ct_max;
-                searched = true;
-                s = nt_max_thrust(n, qp_min(n->start_collective_rad, QP_C(12.0) * QP_DEG), r, &ct_max);
-                if (QP_IS_ERROR(s)) return s;
-                if (ct_max - t->ct_t <= -t->tol_ct) {
-                    *iters = it;
-                    /* no state of the search within the model: say so */
-                    if (ct_max <= -QP_HUGE) return s | QP_WARN_STALL | QP_WARN_NOT_CONVERGED;
-                    return (s & ~QP_WARN_NOT_CONVERGED) | QP_WARN_STALL;
-                }
-                /* the maximum reaches the target after all: trim on its rising side */
-                n->o.collective_rad -= QP_C(1.0) * QP_DEG;
-                continue;
-            }
-            n->o.collective_rad -= QP_C(3.0) * QP_DEG;
             continue;
         }
         qp_real dx[3] = {-res[0], -res[1], -res[2]};
@@ -227,6 +255,12 @@ static qp_status nt_iterate(ntrim *n, qp_forward_result *r, unsigned *iters)
         if (qp_fabs(n->o.collective_rad) > QP_C(0.7) || qp_fabs(n->o.shaft_angle_rad) > QP_C(0.7)) break;
     }
     *iters = it;
+    if (nt_outside(r)) { /* never end outside the blade model: the maximum-thrust state instead */
+        qp_real ct_max;
+        s = nt_max_thrust(n, qp_min(n->start_collective_rad, QP_C(12.0) * QP_DEG), r, &ct_max);
+        if (QP_IS_ERROR(s)) return s;
+        if (ct_max - t->ct_t <= -t->tol_ct) return s | QP_WARN_STALL | QP_WARN_NOT_CONVERGED;
+    }
     return best_st | QP_WARN_NOT_CONVERGED;
 }
 
@@ -281,7 +315,7 @@ qp_status qp_forward_trim(const qp_rotor *rotor, const qp_hub *hub, qp_forward_o
      * much higher collective (a coupled step can jump the dip between the two) */
     if (mode != QP_TRIM_COLLECTIVE) s = fwd_trim_coupled(rotor, hub, &o, &spec, ws, &r, diag, &c_revs, &c_iters, &c_done);
     if (QP_IS_ERROR(s)) return s;
-    if (c_done) {
+    if (c_done && !nt_outside(&r)) {
         r.trim_iterations = (uint16_t)c_iters;
         r.trim_solves = 1;
         r.trim_revolutions = c_revs;
