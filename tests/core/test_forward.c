@@ -804,6 +804,55 @@ static void test_stall_beyond_maximum(void)
     }
 }
 
+/* At low speed the wake skew X = tan(chi/2) is small and Pitt-Peters' moment harmonics weigh
+ * fully ((1 - X^2) near 1): the coupled trim's lagged hub moments must be the moments its blade
+ * loads give, each in its own place. A cold periodic solve at the trimmed controls, which iterates
+ * its own loads, lands on the trim's flapping within 1e-3 deg. */
+static void test_pitt_peters_moments_low_speed(void)
+{
+    fx_rotor rf = fixture(fx_baseline_700);
+    qp_rotor rot;
+    qp_hub hub;
+    qp_diag d = {0};
+    init_rotor(&rf, &rot, &hub);
+    const double speeds[] = {2.0, 4.0};
+    for (int k = 0; k < 2; k++) {
+        qp_forward_op op = op_from(&rf);
+        op.inflow = QP_INFLOW_PITT_PETERS_MOMENTS;
+        op.speed_m_s = (qp_real)speeds[k];
+        qp_forward_ws ws, cold;
+        qp_forward_result r, c;
+        CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
+        qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        printf("  %.0f m/s: trim beta1c %.5f, beta1s %.5f deg (%u solves); cold solve beta1c %.5f, beta1s %.5f deg\n",
+               speeds[k], r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, (unsigned)r.trim_solves, c.beta_1c_rad / D2R,
+               c.beta_1s_rad / D2R);
+        CHECK_NEAR(c.beta_1c_rad, r.beta_1c_rad, 1e-3 * D2R);
+        CHECK_NEAR(c.beta_1s_rad, r.beta_1s_rad, 1e-3 * D2R);
+        CHECK_REL(c.thrust_n, r.thrust_n, 1e-3);
+    }
+    /* static Pitt-Peters near hover: a cold solve at trimmed controls converges in both builds
+     * (double's tighter tolerances once ran out of iterations at 0.5, 2 and 3 m/s) */
+    const double slow[] = {0.5, 2.0, 3.0};
+    for (int k = 0; k < 3; k++) {
+        qp_forward_op op = op_from(&rf);
+        op.inflow = QP_INFLOW_PITT_PETERS;
+        op.speed_m_s = (qp_real)slow[k];
+        qp_forward_ws ws, cold;
+        qp_forward_result r, c;
+        CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
+        qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
+        printf("  static Pitt-Peters %.1f m/s: cold solve status %d, %u revolutions\n", slow[k], (int)s, (unsigned)c.revolutions);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        CHECK_REL(c.thrust_n, r.thrust_n, 1e-3);
+    }
+}
+
 /* Pitt-Peters with moments: the trim converges, and a re-solve at the trimmed controls takes one
  * revolution warm; cold it converges to the trim's thrust in about as many revolutions as
  * static Pitt-Peters does cold (at most 1.5 times: float 21 against 15, double 28 against 20). */
@@ -865,5 +914,6 @@ int main(void)
     QT_RUN(test_stall_beyond_maximum);
     QT_RUN(test_stall_perturbed_hubs);
     QT_RUN(test_pitt_peters_moments_resolve);
+    QT_RUN(test_pitt_peters_moments_low_speed);
     return qt_done();
 }

@@ -353,6 +353,20 @@ static void test_replay_fields(void)
     FILE *f = fmemopen(text, strlen(text), "r");
     CHECK(f && replay_stream(f, "r.csv", &cfg, NULL, NULL, err, sizeof err) == 0);
     if (f) fclose(f);
+    /* a "nan" airspeed reaches the estimator as NaN, which it rejects; the same row with 0 m/s,
+     * a plausible reading, is taken (a reader that turned "nan" into 0 would pass it silently) */
+    static est_trace trc;
+    const char *air[2] = {"nan", "0"};
+    for (int k = 0; k < 2; k++) {
+        memset(&trc, 0, sizeof trc);
+        snprintf(text, sizeof text, "%s\n0,101325.0,288.09,1497.8,%s,0.00,-0.07,49.877,15.890,0.00000,812.68,1.000000,1639.8\n",
+                 LOG_HEADER, air[k]);
+        f = fmemopen(text, strlen(text), "r");
+        CHECK(f && replay_stream(f, "r.csv", &cfg, NULL, &trc, err, sizeof err) == 0);
+        if (f) fclose(f);
+        CHECK(trc.n == 1);
+        CHECK(k == 0 ? (trc.flags[0] & QP_EST_REJECTED) != 0 : (trc.flags[0] & QP_EST_REJECTED) == 0);
+    }
 }
 
 static int c81_text(const char *text, c81_table *t)

@@ -432,9 +432,16 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     p.ns = p.c.n_state;
     p.nl = fwd_n_lag(op);
     p.nz = p.ns + 1 + p.nl;
-    /* Pitt-Peters with moments: 6 more (one-revolution) iterations, since its loads converge only
-     * as fast as the lagged tip loss lets them (a factor of about 3 per iteration) */
-    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 6u : 0u);
+    /* The tip-loss angles lag by one iteration and converge linearly: a factor of about 3 per
+     * iteration in cruise, but only 0.7 to 0.9 near hover with Pitt-Peters' moment harmonics
+     * (which need up to 41 iterations at 0.5 m/s in float), and double precision's tolerances
+     * are 100 times tighter (static Pitt-Peters needs up to 13 iterations below 4 m/s there).
+     * The extra iterations are spent only where the loads have not settled. */
+#ifdef QP_REAL_DOUBLE
+    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 50u : 6u);
+#else
+    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 36u : 0u);
+#endif
     unsigned it;
     qp_status warn = QP_OK;
     /*
