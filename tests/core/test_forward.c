@@ -815,8 +815,8 @@ static void test_pitt_peters_moments_low_speed(void)
     qp_hub hub;
     qp_diag d = {0};
     init_rotor(&rf, &rot, &hub);
-    const double speeds[] = {2.0, 4.0};
-    for (int k = 0; k < 2; k++) {
+    const double speeds[] = {1.0, 2.0, 4.0};
+    for (int k = 0; k < 3; k++) {
         qp_forward_op op = op_from(&rf);
         op.inflow = QP_INFLOW_PITT_PETERS_MOMENTS;
         op.speed_m_s = (qp_real)speeds[k];
@@ -826,6 +826,12 @@ static void test_pitt_peters_moments_low_speed(void)
         qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
         CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
         s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
+#ifdef QP_REAL_DOUBLE
+        /* below about 1.5 m/s double's tolerances are out of reach of the lagged tip loss
+         * (docs/forward-flight.md): the best state, said to be unconverged */
+        if (k == 0) CHECK(!QP_IS_ERROR(s) && (s & QP_WARN_NOT_CONVERGED) && isfinite(c.power_w));
+        else
+#endif
         CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
         printf("  %.0f m/s: trim beta1c %.5f, beta1s %.5f deg (%u solves); cold solve beta1c %.5f, beta1s %.5f deg\n",
                speeds[k], r.beta_1c_rad / D2R, r.beta_1s_rad / D2R, (unsigned)r.trim_solves, c.beta_1c_rad / D2R,
