@@ -825,6 +825,9 @@ static void test_pitt_peters_moments_low_speed(void)
         CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
         qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
         CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        /* the coupled Newton converges on its own (a wrong lagged moment makes it fail over to
+         * the nested trim, which gets the right answer at several times the cost) */
+        CHECK(r.trim_solves == 1);
         s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
 #ifdef QP_REAL_DOUBLE
         /* below about 1.5 m/s double's tolerances are out of reach of the lagged tip loss
