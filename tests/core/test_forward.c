@@ -731,13 +731,14 @@ static void test_trim_consistent(void)
  * reader computes lag_hinge_r in float (1 ulp from the fixture's), and a trim that took one
  * Newton step past stall onto a post-stall branch once returned -4,667 W at 103 deg mean lag,
  * not converged, no stall bit. Over neighbouring hubs (-1..+2 ulp), speeds and thrusts past the
- * maximum, every trim ends with the stall warning at non-negative power, its mean lag within
- * the model's 30 deg. */
+ * maximum, every trim ends at the maximum-thrust state with the stall warning (and no
+ * not-converged bit: the trim found that state, it did not run out of iterations), at
+ * non-negative power, its mean lag within the model's 30 deg. */
 static void test_stall_perturbed_hubs(void)
 {
     int bad = 0, n = 0;
     for (int ulp = -1; ulp <= 2; ulp++)
-        for (int k = 0; k < 2; k++)
+        for (int k = 0; k < 3; k++)
             for (int j = 0; j < 3; j++) {
                 fx_rotor rf = fixture(fx_baseline_700);
                 for (int u = 0; u < (ulp < 0 ? -ulp : ulp); u++)
@@ -751,13 +752,13 @@ static void test_stall_perturbed_hubs(void)
                 qp_diag d = {0};
                 init_rotor(&rf, &rot, &hub);
                 qp_forward_op op = op_from(&rf);
-                op.speed_m_s = k ? 12.0f : 4.0f;
+                op.speed_m_s = k == 0 ? 4.0f : k == 1 ? 12.0f : 20.0f;
                 const qp_real thrust_n = (qp_real)(600 * (j + 1));
                 qp_forward_ws ws;
                 CHECK(qp_forward_ws_reset(&ws) == QP_OK);
                 qp_forward_result r;
                 qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, thrust_n, 0.0f, &ws, &r, &d);
-                bool ok = s > 0 && (s & QP_WARN_STALL) && isfinite(r.power_w) && r.power_w >= 0 &&
+                bool ok = s > 0 && (s & QP_WARN_STALL) && !(s & QP_WARN_NOT_CONVERGED) && isfinite(r.power_w) && r.power_w >= 0 &&
                           fabs(r.lag_mean_rad) <= 30 * D2R && r.thrust_n < thrust_n;
                 if (!ok)
                     printf("  %+d ulp, %.0f m/s, %.0f N: status %d, %.1f N, %.1f W, mean lag %.1f deg\n", ulp,

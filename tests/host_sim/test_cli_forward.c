@@ -65,6 +65,31 @@ static void test_sweep_csv(void)
 }
 
 /* Bad arguments: exit status 2 and one line naming the argument. */
+/* The issue-15 reproducer: `forward --thrust-n 2000` on the baseline rotor is beyond its maximum
+ * thrust. At every speed the answer is the maximum-thrust state with the stall warning (status
+ * bit 8), not "not converged" (4), at non-negative power and a mean lag within the blade model's
+ * 30 deg (at 20 and 24 m/s the maximum lies on that limit: without it the search went on to 74
+ * deg of lag at positive power). */
+static void test_beyond_stall(void)
+{
+    const int speeds[] = {0, 12, 20, 24};
+    static char buf[1 << 16];
+    for (int k = 0; k < 4; k++) {
+        char a[256];
+        snprintf(a, sizeof a, "forward --rotor host_sim/rotors/baseline_700.ini --speed-mps %d --thrust-n 2000 --json", speeds[k]);
+        CHECK(run(a) == 0);
+        CHECK(slurp("build/cli_out.txt", buf, sizeof buf) > 0);
+        const char *ps = strstr(buf, "\"status\":"), *pp = strstr(buf, "\"power_w\":"), *pl = strstr(buf, "\"lag_mean_deg\":");
+        int st = -1;
+        double p = NAN, lag = NAN;
+        CHECK(ps && pp && pl && sscanf(ps, "\"status\": %d", &st) == 1 && sscanf(pp, "\"power_w\": %lf", &p) == 1 &&
+              sscanf(pl, "\"lag_mean_deg\": %lf", &lag) == 1);
+        printf("  %d m/s: status %d, %.1f W, mean lag %.2f deg\n", speeds[k], st, p, lag);
+        CHECK(st > 0 && (st & 8) && !(st & 4));
+        CHECK(p >= 0 && fabs(lag) <= 30.0);
+    }
+}
+
 static void test_errors(void)
 {
     static char err[4096];
@@ -110,5 +135,6 @@ int main(void)
     QT_RUN(test_json_and_azimuth_csv);
     QT_RUN(test_sweep_csv);
     QT_RUN(test_errors);
+    QT_RUN(test_beyond_stall);
     return qt_done();
 }
