@@ -31,9 +31,11 @@ typedef enum {
  * once (the other controls held; cold solves, 2 deg steps up from min(start, 12 deg), then a
  * golden-section search; states with negative power or a mean lag beyond 30 deg are outside the
  * blade model and do not count): short of the target, that maximum-thrust state is returned
- * with QP_WARN_STALL, as qp_hover_trim does. Worst case 4 + 3 n + 80 revolutions for the
- * coupled part (n <= QP_FORWARD_MAX_UNKNOWNS), plus the nested trim (at most 20 + 20 x 3 + 37
- * solves). Counts in out->trim_iterations, trim_solves (a coupled trim counts as one solve) and
+ * with QP_WARN_STALL, as qp_hover_trim does. No trim ends in a state outside the blade model: a
+ * Newton step that lands there leads to the same search, and a nested trim that runs out of
+ * iterations there returns the maximum-thrust state instead. Worst case 4 + 3 n + 80
+ * revolutions for the coupled part (n <= QP_FORWARD_MAX_UNKNOWNS), plus the nested trim (at
+ * most 20 + 20 x 3 + 2 x 37 solves). Counts in out->trim_iterations, trim_solves (a coupled trim counts as one solve) and
  * trim_revolutions (both parts).
  * @return as qp_forward_solve, plus QP_WARN_STALL (target beyond the maximum thrust: the
  *         maximum-thrust state), QP_WARN_NOT_CONVERGED with the best state on failure;
