@@ -26,7 +26,7 @@ typedef struct {
     qp_real shaft_angle_rad;    /**< alpha_shaft, positive tilted forward: the free stream passes down through the disk */
     qp_real collective_rad, cyclic_1c_rad, cyclic_1s_rad;
     qp_inflow_model inflow;
-    bool tip_loss;
+    bool tip_loss;              /**< Prandtl tip loss (at the far-wake angle with the rotor's physics.tip_loss_far_wake) */
     qp_airfoil_options aero;
     qp_air air;
     uint8_t n_azimuth;          /**< 12..QP_MAX_AZIMUTH, a multiple of 4 (AB2 error ~ 1/n^2) */

@@ -10,7 +10,8 @@ extern "C" {
 #endif
 
 /**
- * Optional physics of the hover solve (all false/zero: the reference model). Part of the rotor
+ * Optional physics of the hover solve (all false/zero: the reference model; tip_loss_far_wake
+ * applies to the forward-flight solve too, the others to hover only). Part of the rotor
  * definition; checked by qp_rotor_init. Sources and limits: docs/validation-fidelity.md.
  */
 typedef struct {
@@ -24,6 +25,10 @@ typedef struct {
      * Prandtl's tip loss with the helix angle of the far wake (where Prandtl's vortex-sheet model
      * is formulated) instead of the local inflow angle at the disk: ideal momentum-theory
      * contraction, far-wake velocity lambda_c + 2 lambda_i. Hover: tan phi_w = 2 sqrt(2) tan phi.
+     * Also used by the forward-flight solve's tip loss (qp_forward_op.tip_loss): there
+     * tan phi_w = tan phi ((mu_z + 2 lambda_i) / (mu_z + lambda_i))^1.5 with phi the azimuth-mean
+     * inflow angle and lambda_i the inflow model's azimuth-mean induced inflow at the station
+     * (the same contraction; it vanishes as lambda_i / mu_z -> 0 at speed).
      */
     bool tip_loss_far_wake;
     /**

@@ -127,8 +127,33 @@ qp_status fwd_set_inflow(fctx *c, qp_real ct, qp_real cmx, qp_real cmy, const qp
     return st;
 }
 
+/* The tip vortex sheets' helix angle in the far wake (docs/validation-fidelity.md, "Forward
+ * flight"): continuity through planes parallel to the disk contracts the wake to
+ * r_w = r sqrt(lambda' / lambda'') with lambda' = mu_z + lambda_i at the disk and
+ * lambda'' = mu_z + 2 lambda_i far downstream (exact for the flux, whatever the skew); the
+ * edgewise convection moves the sheets in their own planes and cancels over azimuth at first
+ * order, so tan phi_w = tan phi (lambda'' / lambda')^1.5. Hover: 2 sqrt(2) tan phi, as in the
+ * hover option. Flow up through the disk (mu_z < 0) takes mu_z = 0 as the hover option does in
+ * descent; no induced flow returns phi. */
+qp_real fwd_far_wake_angle(qp_real phi_rad, qp_real mu_z, qp_real lambda_i)
+{
+    qp_real lc = qp_max(mu_z, QP_C(0.0)), ld = mu_z + lambda_i;
+    if (!(lambda_i > QP_C(0.0)) || !(ld > QP_C(0.0)) || !(phi_rad > QP_C(0.0))) return phi_rad;
+    qp_real q = (QP_C(2.0) * ld - lc) / ld;
+    if (!(q > QP_C(1.0))) return phi_rad;
+    return qp_atan(qp_tan(phi_rad) * q * qp_sqrt(q));
+}
+
+/* Azimuthal mean of the inflow model's induced inflow at station i (the harmonics average out on
+ * the uniform azimuth grid; Mangler-Squire keeps its radial shape). */
+static qp_real station_mean_inflow(const fctx *c, unsigned i)
+{
+    return c->mangler ? c->ms_scale * c->ms_even[i][0] : c->lambda0;
+}
+
 void fwd_update_tip_loss(fctx *c, qp_forward_ws *ws)
 {
+    bool far_wake = c->rot->physics.tip_loss_far_wake;
     for (unsigned i = 0; i < c->rot->n; i++) {
         qp_real r = c->rot->r[i];
         qp_real phi = qp_max(ws->phi_avg[i], QP_C(1e-3));
@@ -136,6 +161,7 @@ void fwd_update_tip_loss(fctx *c, qp_forward_ws *ws)
             c->ftip[i] = QP_C(1.0);
             continue;
         }
+        if (far_wake) phi = fwd_far_wake_angle(phi, c->mu_z, station_mean_inflow(c, i));
         qp_real x = QP_C(0.5) * (qp_real)c->rot->n_blades * (QP_C(1.0) - r) / (r * phi);
         c->ftip[i] = x > QP_C(40.0) ? QP_C(1.0) : QP_C(2.0) / QP_PI * qp_acos(qp_exp(-x));
     }

@@ -76,6 +76,7 @@ typedef struct {
 /* fwd_inflow.c */
 qp_status fwd_set_inflow(fctx *c, qp_real ct, qp_real cmx, qp_real cmy, const qp_real *dct_r, qp_real *w1_out);
 void fwd_update_tip_loss(fctx *c, qp_forward_ws *ws);
+qp_real fwd_far_wake_angle(qp_real phi_rad, qp_real mu_z, qp_real lambda_i);
 
 /* fwd_loads.c: one revolution from x0 (psi = 0 to 2 pi), recording the loads when rec */
 void fwd_revolution(fctx *c, const qp_real *x0, qp_real *x1, bool rec);

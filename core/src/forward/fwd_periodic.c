@@ -184,6 +184,7 @@ void fwd_ctx_attach(fctx *c, qp_forward_ws *ws)
         ws->ms_w1 = QP_C(0.5);
     }
     c->ms_w1 = ws->ms_w1;
+    c->lambda0 = ws->lambda0; /* the far-wake tip loss reads it before the first revolution */
     fwd_update_tip_loss(c, ws);
 }
 
