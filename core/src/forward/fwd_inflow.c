@@ -151,18 +151,31 @@ static qp_real station_mean_inflow(const fctx *c, unsigned i)
     return c->mangler ? c->ms_scale * c->ms_even[i][0] : c->lambda0;
 }
 
+/* Prandtl's tip-loss factor at angle phi (rad). */
+static qp_real tip_factor(const fctx *c, unsigned i, qp_real phi)
+{
+    qp_real r = c->rot->r[i];
+    qp_real x = QP_C(0.5) * (qp_real)c->rot->n_blades * (QP_C(1.0) - r) / (r * phi);
+    return x > QP_C(40.0) ? QP_C(1.0) : QP_C(2.0) / QP_PI * qp_acos(qp_exp(-x));
+}
+
+/* The far-wake factors from the kept disk angles and the current mean inflow (called again by
+ * every revolution's evaluation, so the factor follows the mean inflow Newton is solving for). */
+void fwd_far_wake_tip_loss(fctx *c)
+{
+    for (unsigned i = 0; i < c->rot->n; i++)
+        c->ftip[i] = tip_factor(c, i, fwd_far_wake_angle(c->phi_tip[i], c->mu_z, station_mean_inflow(c, i)));
+}
+
 void fwd_update_tip_loss(fctx *c, qp_forward_ws *ws)
 {
-    bool far_wake = c->rot->physics.tip_loss_far_wake;
+    if (c->op->tip_loss && c->rot->physics.tip_loss_far_wake) {
+        for (unsigned i = 0; i < c->rot->n; i++) c->phi_tip[i] = qp_max(ws->phi_avg[i], QP_C(1e-3));
+        fwd_far_wake_tip_loss(c);
+        return;
+    }
     for (unsigned i = 0; i < c->rot->n; i++) {
-        qp_real r = c->rot->r[i];
         qp_real phi = qp_max(ws->phi_avg[i], QP_C(1e-3));
-        if (!c->op->tip_loss) {
-            c->ftip[i] = QP_C(1.0);
-            continue;
-        }
-        if (far_wake) phi = fwd_far_wake_angle(phi, c->mu_z, station_mean_inflow(c, i));
-        qp_real x = QP_C(0.5) * (qp_real)c->rot->n_blades * (QP_C(1.0) - r) / (r * phi);
-        c->ftip[i] = x > QP_C(40.0) ? QP_C(1.0) : QP_C(2.0) / QP_PI * qp_acos(qp_exp(-x));
+        c->ftip[i] = c->op->tip_loss ? tip_factor(c, i, phi) : QP_C(1.0);
     }
 }

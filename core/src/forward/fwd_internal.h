@@ -59,6 +59,7 @@ typedef struct {
     qp_real ms_c1[QP_MAX_STATIONS], ms_c3[QP_MAX_STATIONS];
     qp_real ms_even[QP_MAX_STATIONS][MS_HARMONICS / 2 + 1]; /* c0/2, then c2, c4, ... (mixed) */
     qp_real ftip[QP_MAX_STATIONS];
+    qp_real phi_tip[QP_MAX_STATIONS];     /* far-wake tip loss: the kept azimuth-mean inflow angles */
     qp_real cos_psi[QP_MAX_AZIMUTH], sin_psi[QP_MAX_AZIMUTH];
     unsigned n_psi, n_state;
     qp_real nu_b2, nu_bt2;                /* with spring terms */
@@ -77,6 +78,7 @@ typedef struct {
 qp_status fwd_set_inflow(fctx *c, qp_real ct, qp_real cmx, qp_real cmy, const qp_real *dct_r, qp_real *w1_out);
 void fwd_update_tip_loss(fctx *c, qp_forward_ws *ws);
 qp_real fwd_far_wake_angle(qp_real phi_rad, qp_real mu_z, qp_real lambda_i);
+void fwd_far_wake_tip_loss(fctx *c);
 
 /* fwd_loads.c: one revolution from x0 (psi = 0 to 2 pi), recording the loads when rec */
 void fwd_revolution(fctx *c, const qp_real *x0, qp_real *x1, bool rec);

@@ -120,6 +120,7 @@ qp_status fwd_eval_rev(fctx *c, const qp_real *x0, qp_real l0, const qp_real *la
     c->lambda0 = l0;
     qp_status s = fwd_set_inflow(c, lag[0], lag[1], lag[2], dct, w1);
     if (QP_IS_ERROR(s)) return s;
+    if (c->op->tip_loss && c->rot->physics.tip_loss_far_wake) fwd_far_wake_tip_loss(c); /* F follows l0 */
     c->ct = c->ch = c->cy = c->cq = c->cmx = c->cmy = c->cpi_ind = c->cpo = c->zeta_sum = QP_C(0.0);
     for (unsigned i = 0; i < c->rot->n; i++) c->phi_sum[i] = c->dct_r[i] = QP_C(0.0);
     c->st = QP_OK;
@@ -434,8 +435,10 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     p.nl = fwd_n_lag(op);
     p.nz = p.ns + 1 + p.nl;
     /* Pitt-Peters with moments: 6 more (one-revolution) iterations, since its loads converge only
-     * as fast as the lagged tip loss lets them (a factor of about 3 per iteration) */
-    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 6u : 0u);
+     * as fast as the lagged tip loss lets them (a factor of about 3 per iteration); the far-wake
+     * tip loss, steeper in the lagged inflow angles, 4 more */
+    bool far_wake = op->tip_loss && rotor->physics.tip_loss_far_wake;
+    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 6u : 0u) + (far_wake ? 4u : 0u);
     unsigned it;
     qp_status warn = QP_OK;
     /*
