@@ -18,6 +18,7 @@ static const char USAGE[] =
     "              [--section TABLE | --section-file F.csv] [--dir DIR]\n"
     "              | --dataset NAME --point K --stations F.csv  (per-station breakdown)\n"
     "              | --dataset NAME --calibrate-blades N  (fit on N blades, predict the others)\n"
+    "              | --forward [--dataset NAME] [--json|--markdown] [--model ...]  (forward-flight trim datasets)\n"
     "  calibrate   --rotor FILE --data MEASURED.csv [--fit profile_drag_factor,induced_factor]\n"
     "              [--efficiency E] [--out FILE.ini] [--json]   (test-stand data: rpm,thrust_n,torque_nm)\n"
     "  validate-kh [--data knight_hefner_tn626.csv] [--markdown|--csv] [--plot F.svg]\n"

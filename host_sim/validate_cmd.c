@@ -1,5 +1,6 @@
 /* qoptr validate: the validation suite's command (datasets in tests/validation, see its README). */
 #include "validate.h"
+#include "validate_forward.h"
 #include "calibrate.h"
 #include "cli.h"
 #include "svg.h"
@@ -440,6 +441,7 @@ int cmd_validate(int argc, char **argv)
     o.json = cli_flag(&a, "--json");
     o.markdown = cli_flag(&a, "--markdown");
     o.csv = cli_flag(&a, "--csv");
+    bool forward = cli_flag(&a, "--forward");
     o.plot_dir = cli_get(&a, "--plot");
     o.stations = cli_get(&a, "--stations");
     o.dir = cli_get(&a, "--dir");
@@ -455,6 +457,13 @@ int cmd_validate(int argc, char **argv)
     int rc = parse_common(&a, &o);
     if (rc) return rc;
     if (!cli_all_used(&a)) return CLI_USAGE;
+    if (forward) {
+        if (o.csv || o.plot_dir || o.stations || o.calibrate_blades || o.model.table) {
+            fprintf(stderr, "qoptr validate --forward: takes only --dataset, --all, --dir, --model, --json, --markdown\n");
+            return CLI_USAGE;
+        }
+        return valf_cmd(o.dir, o.dataset, &o.model.physics, o.json, o.markdown);
+    }
     if (o.dataset && o.all) {
         fprintf(stderr, "qoptr validate: --dataset and --all exclude each other\n");
         return CLI_USAGE;

@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "rotor_file.h"
 #include "validate.h"
+#include "validate_forward.h"
 
 #define KH "../shared/validation/knight_hefner_tn626.csv"
 #define KH_SET "tests/validation/knight_hefner_tn626.dataset"
@@ -245,6 +246,104 @@ static void test_command_json(void)
     CHECK(system(cmd) != 0);
 }
 
+/* Forward-flight trim datasets: the parser names file, line and key; a dataset whose "measured"
+ * controls are the model's own trim comes back with RMS 0 (within the trim's resolution, 0.005
+ * deg), and an offset planted in one control comes back as that RMS in that control only. */
+static int write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fputs(text, f);
+    return fclose(f);
+}
+
+#define M_PI_D 3.14159265358979323846
+#define FWD_HEAD "name = t\nrotor_file = host_sim/rotors/nasa_2mrts_model.ini\n"
+
+static void test_forward_dataset(void)
+{
+    static valf_dataset ds;
+    static valf_result res[VALF_MAX_POINTS];
+    valf_summary sum;
+    char err[600];
+    const char *path = "build/test_validate.fwdset";
+    CHECK(write_text(path, FWD_HEAD "colour = red\n[points]\n28.5,2113,0.0064,3,9,1,-3\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == -1 && strstr(err, "test_validate.fwdset:3: unknown key colour"));
+    CHECK(write_text(path, FWD_HEAD "[points]\n28.5,2113,0.0064,3,9,1\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == -1 && strstr(err, ":4: malformed point"));
+    CHECK(write_text(path, FWD_HEAD "[points]\n28.5,2113,0.0064,3,nine,1,-3\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == -1 && strstr(err, ":4: malformed point"));
+    CHECK(write_text(path, FWD_HEAD "[points]\n28.5,2113,0.5,3,9,1,-3\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == -1 && strstr(err, ":4: point out of range"));
+    CHECK(write_text(path, "name = t\n[points]\n28.5,2113,0.0064,3,9,1,-3\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == -1 && strstr(err, "missing rotor_file"));
+    /* the model's own trim as the measurement */
+    CHECK(write_text(path, FWD_HEAD "[points]\n28.5,2113,0.0064,3,9,1,-3,a\n66.75,2113,0.0064,5.7,9,0,-6\n") == 0);
+    CHECK(valf_load(path, &ds, err, sizeof err) == 0 && ds.n_points == 2 && !strcmp(ds.p[0].note, "a"));
+    CHECK(valf_run(&ds, NULL, res, &sum, err, sizeof err) == 0 && sum.trimmed == 2);
+    {
+        /* the first point trimmed here directly: the same controls, each in its own place */
+        static rotor_file rf;
+        static qp_rotor rot;
+        qp_hub hub;
+        qp_diag d = {0};
+        CHECK(rotor_file_load(ds.rotor_file, &rf, err, sizeof err) == 0);
+        CHECK(qp_rotor_init(&rf.def, &rot, &d) == QP_OK && qp_hub_init(&rf.hub, &rot, &hub, &d) == QP_OK);
+        qp_forward_op op;
+        memset(&op, 0, sizeof op);
+        op.rotor_speed_rpm = 2113;
+        op.speed_m_s = 28.5f;
+        op.shaft_angle_rad = (qp_real)(3 * M_PI_D / 180);
+        op.collective_rad = (qp_real)(9 * M_PI_D / 180);
+        op.air = rf.op.air;
+        op.aero = rf.op.aero;
+        op.tip_loss = rf.op.tip_loss;
+        op.inflow = rf.inflow;
+        op.n_azimuth = (uint8_t)rf.n_azimuth;
+        double vt = 2113 * M_PI_D / 30 * rot.radius_m, thrust = 0.0064 * op.air.density_kg_m3 * M_PI_D * rot.radius_m * rot.radius_m * vt * vt;
+        static qp_forward_ws ws;
+        qp_forward_result fr;
+        CHECK(qp_forward_ws_reset(&ws) == QP_OK);
+        CHECK(!QP_IS_ERROR(qp_forward_trim(&rot, &hub, &op, QP_TRIM_WINDTUNNEL, (qp_real)thrust, 0.0f, &ws, &fr, &d)));
+        CHECK_NEAR(res[0].collective_deg, op.collective_rad * 180 / M_PI_D, 1e-4); /* float rounding of the inputs */
+        CHECK_NEAR(res[0].cyclic_1c_deg, op.cyclic_1c_rad * 180 / M_PI_D, 1e-4); /* float rounding of the inputs */
+        CHECK_NEAR(res[0].cyclic_1s_deg, op.cyclic_1s_rad * 180 / M_PI_D, 1e-4); /* float rounding of the inputs */
+        CHECK(fabs(fr.beta_1c_rad) < 1e-3 && fabs(fr.beta_1s_rad) < 1e-3); /* the wind-tunnel trim: no 1/rev flapping */
+    }
+    for (int i = 0; i < 2; i++) {
+        CHECK(!QP_IS_ERROR(res[i].status) && isfinite(res[i].collective_deg));
+        ds.p[i].collective_deg = res[i].collective_deg;
+        ds.p[i].cyclic_1c_deg = res[i].cyclic_1c_deg;
+        ds.p[i].cyclic_1s_deg = res[i].cyclic_1s_deg + 0.5; /* planted: measured 0.5 deg above */
+    }
+    CHECK(valf_run(&ds, NULL, res, &sum, err, sizeof err) == 0);
+    printf("  self-consistent forward dataset: RMS collective %.2e, 1c %.2e, 1s %.4f deg\n", sum.collective_rms_deg,
+           sum.cyclic_1c_rms_deg, sum.cyclic_1s_rms_deg);
+    /* within the trim's own resolution (a cold retrim of the same point; float: 8e-4 deg measured) */
+    CHECK(sum.collective_rms_deg < 0.005 && sum.cyclic_1c_rms_deg < 0.005);
+    CHECK_NEAR(sum.cyclic_1s_rms_deg, 0.5, 0.005);
+    /* the shipped dataset: trims every point, figures finite */
+    CHECK(valf_load("tests/validation/elliott_2mrts_forward.fwdset", &ds, err, sizeof err) == 0 && ds.n_points == 3);
+    CHECK(valf_run(&ds, NULL, res, &sum, err, sizeof err) == 0 && sum.trimmed == 3);
+    printf("  elliott_2mrts: RMS collective %.2f deg (bias %+.2f), 1c %.2f, 1s %.2f deg\n", sum.collective_rms_deg,
+           sum.bias_collective_deg, sum.cyclic_1c_rms_deg, sum.cyclic_1s_rms_deg);
+    CHECK(isfinite(sum.collective_rms_deg) && isfinite(sum.cyclic_1c_rms_deg) && isfinite(sum.cyclic_1s_rms_deg));
+    const char *q = getenv("QP_QOPTR");
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "%s validate --forward --json > build/validate_fwd.json", q ? q : "build/qoptr");
+    CHECK(system(cmd) == 0);
+    FILE *f = fopen("build/validate_fwd.json", "r");
+    CHECK(f != NULL);
+    if (!f) return;
+    static char buf[8192];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = 0;
+    fclose(f);
+    const char *keys[] = {"{\"forward_datasets\": [", "\"name\": \"elliott_2mrts\"", "\"collective_rms_deg\"",
+                          "\"cyclic_1c_rms_deg\"", "\"cyclic_1s_rms_deg\"", "\"collective_pred_deg\""};
+    for (int i = 0; i < 6; i++) CHECK(strstr(buf, keys[i]) != NULL);
+}
+
 int main(void)
 {
     QT_RUN(test_knight_hefner);
@@ -254,5 +353,6 @@ int main(void)
     QT_RUN(test_section_file);
     QT_RUN(test_rotor_file_keys);
     QT_RUN(test_command_json);
+    QT_RUN(test_forward_dataset);
     return qt_done();
 }
