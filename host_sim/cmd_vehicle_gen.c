@@ -75,6 +75,7 @@ static void put_rotor(FILE *f, const char *p, const qp_rotor_def *d)
     /* the hover model (docs/validation-fidelity.md): the host's and the firmware's must agree */
     fprintf(f, "    %s->physics.swirl = %s;\n    %s->physics.tip_loss_far_wake = %s;\n", p,
             d->physics.swirl ? "true" : "false", p, d->physics.tip_loss_far_wake ? "true" : "false");
+    if (d->physics.tip_correction_shen) fprintf(f, "    %s->physics.tip_correction_shen = true;\n", p);
     if (d->physics.profile_drag_factor != 0) {
         snprintf(b, sizeof b, "%s->physics.profile_drag_factor", p);
         put_set(f, b, d->physics.profile_drag_factor);

@@ -187,6 +187,7 @@ static int key_hover(ini_reader *r, rotor_file *o)
     /* hover physics options (docs/validation-fidelity.md), on when absent; qp_rotor_init checks them */
     if (!strcmp(k, "swirl")) return ini_bool(r, &o->def.physics.swirl);
     if (!strcmp(k, "tip_loss_far_wake")) return ini_bool(r, &o->def.physics.tip_loss_far_wake);
+    if (!strcmp(k, "tip_correction_shen")) return ini_bool(r, &o->def.physics.tip_correction_shen);
     if (!strcmp(k, "profile_drag_factor") || !strcmp(k, "induced_factor")) {
         double v;
         if (ini_real(r, &v)) return -1;
@@ -591,6 +592,7 @@ int rotor_file_write(FILE *f, const rotor_file *rf, const char *comment)
     if (rf->op.climb_speed_m_s != 0) fprintf(f, "climb_speed_m_s = " RT "\n", (double)rf->op.climb_speed_m_s);
     fprintf(f, "swirl = %s\ntip_loss_far_wake = %s\n", d->physics.swirl ? "true" : "false",
             d->physics.tip_loss_far_wake ? "true" : "false");
+    if (d->physics.tip_correction_shen) fprintf(f, "tip_correction_shen = true\n");
     if (d->physics.profile_drag_factor != 0) fprintf(f, "profile_drag_factor = " RT "\n", (double)d->physics.profile_drag_factor);
     if (d->physics.induced_factor != 0) fprintf(f, "induced_factor = " RT "\n", (double)d->physics.induced_factor);
     if (rf->has_hub) write_hub(f, rf);

@@ -384,10 +384,11 @@ static bool parse_model(const char *s, qp_hover_physics *ph)
     for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
         if (!strcmp(t, "swirl")) ph->swirl = true;
         else if (!strcmp(t, "far-wake-tip-loss")) ph->tip_loss_far_wake = true;
+        else if (!strcmp(t, "shen-tip-correction")) ph->tip_correction_shen = true;
         else if (!strcmp(t, "none") || !strcmp(t, "reference")) continue;
         else {
             fprintf(stderr, "qoptr validate: --model: unknown option '%s' (known: swirl, far-wake-tip-loss, "
-                            "reference = none)\n", t);
+                            "shen-tip-correction, reference = none)\n", t);
             return false;
         }
     }

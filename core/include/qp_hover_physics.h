@@ -32,6 +32,14 @@ typedef struct {
      */
     bool tip_loss_far_wake;
     /**
+     * Shen's tip correction of the force coefficients (Shen, Mikkelsen, Sorensen, Bak, Wind
+     * Energy 8, 2005): the section's normal and tangential forces times
+     * F1 = (2/pi) acos(exp(-g Nb (1 - r) / (2 r sin phi))), g = exp(-0.125 (Nb X - 21)) + 0.1,
+     * the tip speed ratio X taken as Omega R over the axial velocity at the annulus (hover has no
+     * free stream). Off by default (docs/validation-fidelity.md, "Shen's tip correction").
+     */
+    bool tip_correction_shen;
+    /**
      * Calibration factors (qoptr calibrate), 0 or 1: none. profile_drag_factor multiplies every
      * section Cd (0.2..5); induced_factor multiplies the induced velocity momentum theory needs
      * for a given annulus thrust (the momentum side of the balance is divided by its square;

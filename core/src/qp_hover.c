@@ -11,7 +11,8 @@ typedef struct {
     qp_real re_per_u, mach_per_u;    /* Reynolds and Mach numbers per unit U (U by Omega R) */
     const qp_airfoil_table *table;
     const qp_airfoil_options *aero;
-    bool tip, root, options, swirl, far_wake; /* options: any of qp_hover_physics set */
+    bool tip, root, options, swirl, far_wake, shen; /* options: any of qp_hover_physics set */
+    qp_real n_blades;
     qp_real cd_scale, mom_scale;     /* calibration factors: Cd multiplier, 1 / induced factor^2 */
     /* outputs of the last evaluation, at phi_last with status st_last */
     qp_coeffs c;
@@ -45,6 +46,11 @@ static qp_real prandtl(qp_real k, qp_real phi_abs)
 static qp_status residual_options(annulus *a, qp_real phi, qp_real sp, qp_real cp, qp_status st, qp_real *g)
 {
     a->c.cd *= a->cd_scale;
+    if (a->shen) {
+        qp_real f1 = qp_hover_eval_shen(a->n_blades, a->r, sp, cp);
+        a->c.cl *= f1;
+        a->c.cd *= f1;
+    }
     qp_real f = QP_C(1.0), pa = qp_fabs(phi);
     if (a->tip) f *= prandtl(a->k_tip, a->far_wake ? qp_hover_eval_wake_angle(sp, cp, a->r, a->lc) : pa);
     if (a->root) f *= prandtl(a->k_root, pa);
@@ -287,6 +293,8 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
         a.root = op->root_loss && rotor->r0 > QP_C(0.0);
         a.swirl = rotor->physics.swirl;
         a.far_wake = rotor->physics.tip_loss_far_wake;
+        a.shen = rotor->physics.tip_correction_shen;
+        a.n_blades = (qp_real)rotor->n_blades;
         a.options = options;
         a.cd_scale = cd_scale;
         a.mom_scale = mom_scale;

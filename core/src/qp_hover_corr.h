@@ -22,6 +22,15 @@ qp_real qp_hover_eval_swirl(qp_real sigma, qp_real cfx, qp_real f_loss, qp_real 
  */
 qp_real qp_hover_eval_wake_angle(qp_real sin_phi, qp_real cos_phi, qp_real r, qp_real lc);
 
+/*
+ * Shen's tip correction factor F1 of the section force coefficients at radius r (option
+ * tip_correction_shen): F1 = (2/pi) acos(exp(-g Nb (1 - r) / (2 r |sin phi|))) with
+ * g = exp(-0.125 (Nb X - 21)) + 0.1 and X = cos phi / (r |sin phi|) (Omega R over the axial
+ * velocity at the annulus, r tan phi). 1 with no axial flow (phi = 0) and far from the tip,
+ * 0 at the tip.
+ */
+qp_real qp_hover_eval_shen(qp_real n_blades, qp_real r, qp_real sin_phi, qp_real cos_phi);
+
 /* The calibration factors as used per annulus: Cd multiplier and momentum-side scale
  * 1 / induced_factor^2 (both 1 when unset). Returns whether any option is set. */
 bool qp_hover_set_factors(const qp_hover_physics *physics, qp_real *cd_scale, qp_real *mom_scale);

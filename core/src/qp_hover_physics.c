@@ -60,10 +60,22 @@ qp_real qp_hover_eval_wake_angle(qp_real sin_phi, qp_real cos_phi, qp_real r, qp
     return qp_atan(w * qp_sqrt(w / t));
 }
 
+qp_real qp_hover_eval_shen(qp_real n_blades, qp_real r, qp_real sin_phi, qp_real cos_phi)
+{
+    qp_real s = qp_fabs(sin_phi);
+    if (!(s > QP_C(0.0)) || r >= QP_C(1.0)) return r >= QP_C(1.0) ? QP_C(0.0) : QP_C(1.0);
+    qp_real x_tsr = qp_fabs(cos_phi) / (r * s);
+    qp_real e = QP_C(-0.125) * (n_blades * x_tsr - QP_C(21.0));
+    qp_real g = (e < QP_C(40.0) ? qp_exp(qp_max(e, QP_C(-80.0))) : qp_exp(QP_C(40.0))) + QP_C(0.1);
+    qp_real x = g * n_blades * (QP_C(1.0) - r) / (QP_C(2.0) * r * s);
+    if (x > QP_C(40.0)) return QP_C(1.0);
+    return QP_C(2.0) / QP_PI * qp_acos(qp_exp(-x));
+}
+
 bool qp_hover_set_factors(const qp_hover_physics *physics, qp_real *cd_scale, qp_real *mom_scale)
 {
     qp_real k = physics->induced_factor;
     *cd_scale = physics->profile_drag_factor != QP_C(0.0) ? physics->profile_drag_factor : QP_C(1.0);
     *mom_scale = k != QP_C(0.0) ? QP_C(1.0) / (k * k) : QP_C(1.0);
-    return physics->swirl || physics->tip_loss_far_wake || *cd_scale != QP_C(1.0) || *mom_scale != QP_C(1.0);
+    return physics->swirl || physics->tip_loss_far_wake || physics->tip_correction_shen || *cd_scale != QP_C(1.0) || *mom_scale != QP_C(1.0);
 }

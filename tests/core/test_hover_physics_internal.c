@@ -239,6 +239,48 @@ static void test_set_validated(void)
     CHECK(qp_hover_physics_set_validated(NULL) == QP_ERR_NULL);
 }
 
+/* Shen's F1 against its formula, and its limits: 1 with no axial flow, 0 at the tip, g -> 0.1 at
+ * a large tip speed ratio and g = 1.1 at Nb X = 21. */
+static void test_shen_factor(void)
+{
+    double nb = 4, r = 0.9, phi = 0.06, x_tsr = cos(phi) / (r * sin(phi));
+    double g = exp(-0.125 * (nb * x_tsr - 21)) + 0.1;
+    double f1 = 2 / 3.14159265358979323846 * acos(exp(-g * nb * (1 - r) / (2 * r * sin(phi))));
+    CHECK_REL(qp_hover_eval_shen((qp_real)4, (qp_real)0.9, (qp_real)sin(phi), (qp_real)cos(phi)), f1, TOL_REL);
+    CHECK(qp_hover_eval_shen(4.0f, 0.9f, 0.0f, 1.0f) == 1.0f);  /* no axial flow */
+    CHECK(qp_hover_eval_shen(4.0f, 1.0f, 0.05f, 0.9987f) == 0.0f); /* the tip */
+    CHECK(qp_hover_eval_shen(4.0f, 0.3f, 0.05f, 0.9987f) > 0.999f); /* far inboard */
+    /* Nb X = 21: g = 1.1 (tan phi chosen so that X = 21 / Nb at r = 0.8) */
+    double xt = 21.0 / 4, tph = 1 / (0.8 * xt), ph = atan(tph);
+    double f_g11 = 2 / 3.14159265358979323846 * acos(exp(-1.1 * 4 * 0.2 / (2 * 0.8 * sin(ph))));
+    CHECK_REL(qp_hover_eval_shen((qp_real)4, (qp_real)0.8, (qp_real)sin(ph), (qp_real)cos(ph)), f_g11, TOL_REL);
+    /* a large tip speed ratio (small inflow): g = 0.1 */
+    double ph2 = 0.004, f_g01 = 2 / 3.14159265358979323846 * acos(exp(-0.1 * 4 * 0.03 / (2 * 0.97 * sin(ph2))));
+    CHECK_REL(qp_hover_eval_shen((qp_real)4, (qp_real)0.97, (qp_real)sin(ph2), (qp_real)cos(ph2)), f_g01, TOL_REL);
+}
+
+/* The option in the solve: each section's force coefficients times F1 (the stations report the
+ * scaled ones), so the thrust at a collective falls, the most at the tip; off: the same rotor
+ * as without the field (bit for bit). */
+static void test_shen_in_solve(void)
+{
+    qp_rotor_def d = kh_def(4, 0.0508);
+    qp_hover_op op = sea_level(0, false);
+    static qp_hover_stations s0, s1;
+    qp_hover_result r0, r1;
+    CHECK(!QP_IS_ERROR(solve(&d, &op, 8.0, &r0, &s0)));
+    d.physics.tip_correction_shen = true;
+    CHECK(!QP_IS_ERROR(solve(&d, &op, 8.0, &r1, &s1)));
+    printf("  Shen at 8 deg: CT %.5f -> %.5f, CP %.6f -> %.6f\n", (double)r0.ct, (double)r1.ct, (double)r0.cp, (double)r1.cp);
+    CHECK(r1.ct < r0.ct);
+    unsigned it = 39, mid = 13; /* kh_def: 40 stations */
+    CHECK(s1.cl[it] / s0.cl[it] < s1.cl[mid] / s0.cl[mid]);
+    d.physics.tip_correction_shen = false;
+    qp_hover_result r2;
+    CHECK(!QP_IS_ERROR(solve(&d, &op, 8.0, &r2, NULL)));
+    CHECK(r2.ct == r0.ct && r2.cp == r0.cp);
+}
+
 int main(void)
 {
     QT_RUN(test_set_validated);
@@ -250,5 +292,7 @@ int main(void)
     QT_RUN(test_wake_angle);
     QT_RUN(test_far_wake_prandtl);
     QT_RUN(test_far_wake_fast_climb);
+    QT_RUN(test_shen_factor);
+    QT_RUN(test_shen_in_solve);
     return qt_done();
 }

@@ -58,6 +58,7 @@ static void check_rotor(const qp_rotor_def *a, const qp_rotor_def *b)
     }
     CHECK(a->tip_clustered == b->tip_clustered);
     CHECK(a->physics.swirl == b->physics.swirl && a->physics.tip_loss_far_wake == b->physics.tip_loss_far_wake);
+    CHECK(a->physics.tip_correction_shen == b->physics.tip_correction_shen);
     CHECK_NEAR(a->physics.profile_drag_factor, b->physics.profile_drag_factor, 1e-6);
     CHECK_NEAR(a->physics.induced_factor, b->physics.induced_factor, 1e-6);
 }
