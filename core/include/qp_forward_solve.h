@@ -86,7 +86,7 @@ QP_MUST_CHECK qp_status qp_forward_ws_reset(qp_forward_ws *ws);
  * updates). With QP_INFLOW_PITT_PETERS_MOMENTS the loads its inflow harmonics follow (CT, CMx,
  * CMy) are Newton unknowns too, and a warm start begins from the last solution's: a re-solve at
  * the same controls takes one revolution. At most 10 Newton iterations (16 with Pitt-Peters
- * with moments) after a cold start's 4 marched revolutions.
+ * with moments; 4 more with the rotor's far-wake tip loss) after a cold start's 4 marched revolutions.
  * Every input read is validated (the air state's temperature and pressure only for being
  * finite); a warm workspace holding non-finite values starts cold.
  * @return QP_OK; warnings QP_WARN_NOT_CONVERGED (iteration bound reached, best state returned),

@@ -197,7 +197,7 @@ static void test_free_flight_trim(void)
                v, t.pitch_rad * 57.29578, t.roll_rad * 57.29578, t.collective_rad * 57.29578, t.cyclic_1c_rad * 57.29578,
                t.cyclic_1s_rad * 57.29578, t.tail_collective_rad * 57.29578, t.shaft_power_w, p.shaft_w, t.iterations);
         printf("  free flight %2.0f m/s: power %+.3f %% from the propulsive trim\n", v, 100 * (t.shaft_power_w / p.shaft_w - 1));
-        CHECK(fabs(t.shaft_power_w / p.shaft_w - 1) < 0.019); /* docs/forward-flight.md: 1.9 % (1.87 % at 20 m/s) */
+        CHECK(fabs(t.shaft_power_w / p.shaft_w - 1) < 0.019); /* docs/forward-flight.md: 1.9 % (1.85 % at 20 m/s; double 1.88 %) */
     }
     /* bad geometry is named */
     qp_vehicle_geometry g = vf.geom;
