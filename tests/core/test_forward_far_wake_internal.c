@@ -116,7 +116,7 @@ static void test_tip_loss_factor_of_solve(void)
 
 /* The option's effect on trimmed power: about +10 % in hover (docs/validation-fidelity.md), a
  * fraction of a per cent at mu 0.24 (the induced flow it acts through is small against the
- * free stream there; measured +0.27 %). */
+ * free stream there; measured +0.27 %), and below 3 % at a quarter of the thrust in hover. */
 static void test_effect_vanishes_with_speed(void)
 {
     const double speeds[3] = {0.0, 10.0, 30.0}, bound[3] = {0.12, 0.035, 0.004};
@@ -140,6 +140,22 @@ static void test_effect_vanishes_with_speed(void)
         CHECK(rel > 0 && rel < bound[k] && rel < prev);
         prev = rel;
     }
+    /* light loading in hover: the factor's region shrinks with the inflow angle (20 N: +2.1 %) */
+    double p[2];
+    for (int o = 0; o < 2; o++) {
+        fx_rotor rf;
+        qp_rotor rot;
+        qp_hub hub;
+        init_baseline(&rf, o == 1, &rot, &hub);
+        qp_forward_op op = op_of(&rf, 0.0);
+        static qp_forward_ws ws;
+        qp_forward_result res;
+        qp_status s = trim_at(&rot, &hub, &op, 20.0, &ws, &res);
+        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        p[o] = (double)res.power_w;
+    }
+    printf("  0 m/s, 20 N: %.1f W off, %.1f W on (%+.2f %%)\n", p[0], p[1], 100 * (p[1] / p[0] - 1));
+    CHECK(p[1] / p[0] - 1 > 0 && p[1] / p[0] - 1 < 0.03);
 }
 
 /* Off: the forward solve is the reference one, whatever else of the hover physics is set
