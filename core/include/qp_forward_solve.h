@@ -26,7 +26,7 @@ typedef struct {
     qp_real shaft_angle_rad;    /**< alpha_shaft, positive tilted forward: the free stream passes down through the disk */
     qp_real collective_rad, cyclic_1c_rad, cyclic_1s_rad;
     qp_inflow_model inflow;
-    bool tip_loss;
+    bool tip_loss;              /**< Prandtl tip loss (at the far-wake angle with the rotor's physics.tip_loss_far_wake) */
     qp_airfoil_options aero;
     qp_air air;
     uint8_t n_azimuth;          /**< 12..QP_MAX_AZIMUTH, a multiple of 4 (AB2 error ~ 1/n^2) */
@@ -86,7 +86,7 @@ QP_MUST_CHECK qp_status qp_forward_ws_reset(qp_forward_ws *ws);
  * updates). With QP_INFLOW_PITT_PETERS_MOMENTS the loads its inflow harmonics follow (CT, CMx,
  * CMy) are Newton unknowns too, and a warm start begins from the last solution's: a re-solve at
  * the same controls takes one revolution. At most 10 Newton iterations (16 with Pitt-Peters
- * with moments) after a cold start's 4 marched revolutions.
+ * with moments; 4 more with the rotor's far-wake tip loss) after a cold start's 4 marched revolutions.
  * Every input read is validated (the air state's temperature and pressure only for being
  * finite); a warm workspace holding non-finite values starts cold.
  * @return QP_OK; warnings QP_WARN_NOT_CONVERGED (iteration bound reached, best state returned),

@@ -120,6 +120,7 @@ qp_status fwd_eval_rev(fctx *c, const qp_real *x0, qp_real l0, const qp_real *la
     c->lambda0 = l0;
     qp_status s = fwd_set_inflow(c, lag[0], lag[1], lag[2], dct, w1);
     if (QP_IS_ERROR(s)) return s;
+    if (c->op->tip_loss && c->rot->physics.tip_loss_far_wake) fwd_far_wake_tip_loss(c); /* F follows l0 */
     c->ct = c->ch = c->cy = c->cq = c->cmx = c->cmy = c->cpi_ind = c->cpo = c->zeta_sum = QP_C(0.0);
     for (unsigned i = 0; i < c->rot->n; i++) c->phi_sum[i] = c->dct_r[i] = QP_C(0.0);
     c->st = QP_OK;
@@ -184,6 +185,7 @@ void fwd_ctx_attach(fctx *c, qp_forward_ws *ws)
         ws->ms_w1 = QP_C(0.5);
     }
     c->ms_w1 = ws->ms_w1;
+    c->lambda0 = ws->lambda0; /* the far-wake tip loss reads it before the first revolution */
     fwd_update_tip_loss(c, ws);
 }
 
@@ -435,12 +437,14 @@ qp_status qp_forward_solve(const qp_rotor *rotor, const qp_hub *hub, const qp_fo
     /* The tip-loss angles lag by one iteration and converge linearly: a factor of about 3 per
      * iteration in cruise, but only 0.7 to 0.9 near hover with Pitt-Peters' moment harmonics
      * (which need up to 41 iterations at 0.5 m/s in float), and double precision's tolerances
-     * are 100 times tighter (static Pitt-Peters needs up to 13 iterations below 4 m/s there).
-     * The extra iterations are spent only where the loads have not settled. */
+     * are 100 times tighter (static Pitt-Peters needs up to 13 iterations below 4 m/s there);
+     * the far-wake tip loss, steeper in the lagged inflow angles, 4 more. The extra iterations
+     * are spent only where the loads have not settled. */
+    bool far_wake = op->tip_loss && rotor->physics.tip_loss_far_wake;
 #ifdef QP_REAL_DOUBLE
-    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 50u : 6u);
+    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 50u : 6u) + (far_wake ? 4u : 0u);
 #else
-    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 36u : 0u);
+    const unsigned it_max = SHOOT_MAX + 4 + (p.nl ? 36u : 0u) + (far_wake ? 4u : 0u);
 #endif
     unsigned it;
     qp_status warn = QP_OK;
