@@ -12,6 +12,14 @@
 
 static qp_responder_700 vehicle;
 static qp_app app;
+#ifdef QP_FW_TEST
+/* The test image runs every step also in slices of this many annulus evaluations (published,
+ * compared with the unsliced step): the largest slice is one of issue 16's figures. */
+#ifndef QP_FW_SLICE_EVALS
+#define QP_FW_SLICE_EVALS 16u
+#endif
+static qp_est_state slice_state;
+#endif
 
 #ifdef QP_FW_TEST
 static void put_u(char *b, uint32_t v)
@@ -52,6 +60,7 @@ int main(void)
     }
 #ifdef QP_FW_TEST
     app.sensor_clock = true;
+    if (qp_app_slice_init(&app, &slice_state, QP_FW_SLICE_EVALS) != QP_OK) qp_board_semihost_exit(3);
     {
         /* the test stream's conventions (qoptr mavlink-stream, as qoptr fw-replay reads it): the
          * simulated air data carry outside air in SCALED_PRESSURE and a measured airspeed */
@@ -103,9 +112,10 @@ int main(void)
             }
         }
         uint32_t b0 = app.bytes_in, c0 = h->cycles(h->ctx);
-        uint64_t s0 = app.total_step_cycles;
+        uint64_t s0 = app.total_step_cycles + app.total_slice_cycles;
         qp_app_poll(&app);
-        if (app.bytes_in != b0) io_cycles += (uint64_t)(h->cycles(h->ctx) - c0) - (app.total_step_cycles - s0);
+        if (app.bytes_in != b0)
+            io_cycles += (uint64_t)(h->cycles(h->ctx) - c0) - (app.total_step_cycles + app.total_slice_cycles - s0);
         uint32_t now = h->now_ms(h->ctx);
         if (app.bytes_in != last_bytes) {
             if (last_bytes == 0) {
@@ -134,6 +144,12 @@ int main(void)
     report("main_stations", vehicle.main_rotor.n);
     report("tail_stations", vehicle.tail_rotor.n);
     report("mean_step_cycles", app.steps ? (uint32_t)(app.total_step_cycles / app.steps) : 0);
+    report("slice_evals", app.slice_evals);
+    report("worst_slice_cycles", app.worst_slice_cycles);
+    report("worst_slice_step", app.worst_slice_index);
+    report("most_slices", app.most_slices);
+    report("slice_mismatches", app.slice_mismatches);
+    report("mean_sliced_step_cycles", app.steps ? (uint32_t)(app.total_slice_cycles / app.steps) : 0);
     report("frames_ok", app.parser.stats.ok);
     report("frames_bad_crc", app.parser.stats.bad_crc);
     report("frames_unknown", app.parser.stats.unknown_id);

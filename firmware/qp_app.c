@@ -114,12 +114,65 @@ uint32_t qp_app_flags(const qp_app *a, uint32_t now)
     return flags;
 }
 
+qp_status qp_app_slice_init(qp_app *app, qp_est_state *slice_state, uint32_t max_evals)
+{
+    if (app == NULL || slice_state == NULL) return QP_ERR_NULL;
+    if (max_evals == 0) return QP_ERR_CONFIG;
+    qp_diag d = {0};
+    qp_status s = qp_est_init(app->cfg, slice_state, &d);
+    if (s != QP_OK) return s;
+    app->slice_state = slice_state;
+    app->slice_evals = max_evals;
+    return QP_OK;
+}
+
+/* Two outputs field by field, reals by their bits. */
+static bool same_out(const qp_est_out *x, const qp_est_out *y)
+{
+#define QP_APP_REALS(o)                                                                                    \
+    {&o->density_kg_m3, &o->density_altitude_m, &o->speed_used_m_s, &o->rpm_used, &o->power_pred_raw_w,   \
+     &o->power_pred_corr_w, &o->power_meas_w, &o->correction, &o->correction_hover, &o->correction_forward, \
+     &o->soc, &o->soc_sigma, &o->energy_j, &o->endurance_now_s, &o->endurance_raw_s, &o->endurance_best_s,  \
+     &o->best_endurance_speed_m_s, &o->best_range_speed_m_s, &o->range_m}
+    const qp_real *rx[] = QP_APP_REALS(x), *ry[] = QP_APP_REALS(y);
+#undef QP_APP_REALS
+    for (size_t i = 0; i < sizeof rx / sizeof rx[0]; i++)
+        if (memcmp(rx[i], ry[i], sizeof(qp_real)) != 0) return false;
+    return x->flags == y->flags && x->rejected_samples == y->rejected_samples && x->outliers == y->outliers &&
+           x->regime == y->regime && x->hover_model == y->hover_model && x->hover_evaluations == y->hover_evaluations;
+}
+
+/* The step again in slices on the second state, each slice timed. */
+static void step_sliced(qp_app *a, uint32_t now, qp_status s_ref, const qp_est_out *ref)
+{
+    const qp_hal_ops *h = a->hal;
+    bool done = false;
+    uint32_t n = 0;
+    qp_status s = QP_OK;
+    qp_est_out o;
+    while (!done && !QP_IS_ERROR(s)) {
+        uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
+        s = qp_est_step_slice(a->cfg, a->slice_state, &a->in, now, a->slice_evals, &o, &done);
+        uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
+        a->total_slice_cycles += c;
+        if (c > a->worst_slice_cycles) {
+            a->worst_slice_cycles = c;
+            a->worst_slice_index = a->steps;
+        }
+        n++;
+    }
+    if (n > a->most_slices) a->most_slices = n;
+    if (s != s_ref || (!QP_IS_ERROR(s) && !same_out(&o, ref))) a->slice_mismatches++;
+    if (!QP_IS_ERROR(s)) a->out = o;
+}
+
 static void step(qp_app *a, uint32_t now)
 {
     const qp_hal_ops *h = a->hal;
     uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
     qp_est_out o;
-    if (!QP_IS_ERROR(qp_est_step(a->cfg, &a->est, &a->in, now, &o))) a->out = o;
+    qp_status so = qp_est_step(a->cfg, &a->est, &a->in, now, &o);
+    if (!QP_IS_ERROR(so)) a->out = o;
     uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
     a->last_step_cycles = c;
     if (c > a->worst_step_cycles) a->worst_step_cycles = c;
@@ -129,6 +182,7 @@ static void step(qp_app *a, uint32_t now)
         a->worst_step_evals = a->out.hover_evaluations;
         a->worst_step_index = a->steps;
     }
+    if (a->slice_state) step_sliced(a, now, so, &o);
     a->steps++;
     if (a->schedule) {
         qp_real sched = a->governor.safe_rpm;

@@ -74,6 +74,13 @@ typedef struct {
     bool have_battery_status, have_wind, current_missing, airspeed_from_wind, from_sys_status;
     float wind_n_m_s, wind_e_m_s;
     bool started; /* real-time mode: stepping (a voltage came, or QP_APP_START_WAIT_MS passed) */
+    /* optional sliced mode (slice_state not NULL, started by qp_app_slice_init): each step is run
+     * again on slice_state by qp_est_step_slice in slices of slice_evals annulus evaluations, each
+     * slice timed; its outputs are compared field by field with the unsliced step's and are the
+     * ones published */
+    qp_est_state *slice_state;
+    uint32_t slice_evals, worst_slice_cycles, worst_slice_index, most_slices, slice_mismatches;
+    uint64_t total_slice_cycles;
 } qp_app;
 
 /** Defaults for a helicopter without pitot tube or outside-air sensor: battery id 0, rotor speed
@@ -91,6 +98,10 @@ int qp_app_init(qp_app *app, const qp_hal_ops *hal, const qp_est_config *cfg, ui
 /** Read the HAL's direct sensors (the slots that are not NULL) into the estimator inputs, stamped
  *  now_ms. Used by qp_app_poll and by the host replay (qoptr replay), so both see the same path. */
 void qp_app_read_sensors(const qp_hal_ops *hal, uint32_t now_ms, qp_est_inputs *in);
+/** Run every step also in slices of max_evals (> 0) annulus evaluations on a second estimator
+ *  state (caller-owned, initialised here from the application's configuration), timed per slice,
+ *  compared with the unsliced step, and publish the sliced outputs. @return as qp_est_init. */
+QP_MUST_CHECK qp_status qp_app_slice_init(qp_app *app, qp_est_state *slice_state, uint32_t max_evals);
 /** Call as often as possible: drains telemetry in, runs a due estimator step, sends telemetry. */
 void qp_app_poll(qp_app *app);
 

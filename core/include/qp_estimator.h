@@ -82,6 +82,25 @@ typedef struct {
     uint32_t hover_evaluations;    /**< annulus evaluations spent this step (the step's work) */
 } qp_est_out;
 
+/** Phases of a step cut into slices (qp_est_step_slice). */
+typedef enum {
+    QP_EST_PHASE_IDLE = 0,   /**< no step in progress */
+    QP_EST_PHASE_HOVER = 1,  /**< inputs read; the hover branch's trims in progress */
+    QP_EST_PHASE_FINISH = 2  /**< prediction known; measurement, correction, energy, outputs left */
+} qp_est_phase;
+
+/** A step in progress: its latched inputs and working values (private to the library). */
+typedef struct {
+    qp_est_phase phase;
+    qp_est_inputs inputs;          /**< copied at the step's first slice */
+    uint32_t now_ms;
+    qp_real dt, rho, rpm, spd, climb, praw, pmeas, ceff;
+    bool v_ok, i_ok, hover_done, hover_started;
+    uint32_t rejected_before;
+    qp_est_out out;                /**< the outputs as the stages fill them */
+    qp_hover_resume resume;        /**< where the hover branch's trims stopped */
+} qp_est_work;
+
 /** Persistent state (caller-owned; a reset mid-flight re-initialises from the voltage). */
 typedef struct {
     bool configured;               /**< set by qp_est_init: the config was checked */
@@ -98,6 +117,7 @@ typedef struct {
     qp_real last_hover_w;          /**< last hover-branch prediction that finished within budget */
     bool have_hover_w;
     uint32_t rejected, outliers;
+    qp_est_work work;              /**< the step in progress (qp_est_step_slice) */
 } qp_est_state;
 
 /**
@@ -135,6 +155,24 @@ QP_MUST_CHECK qp_status qp_est_init(const qp_est_config *config, qp_est_state *s
  */
 QP_MUST_CHECK qp_status qp_est_step(const qp_est_config *config, qp_est_state *state,
                                     const qp_est_inputs *inputs, uint32_t now_ms, qp_est_out *out);
+
+/**
+ * One estimator step cut into bounded slices: call it (for example once per scheduler tick) until
+ * *done is true; the step's results are then bit-identical to qp_est_step's (which is this
+ * function called with max_evals 0). A step's first slice reads and copies *inputs and now_ms;
+ * the later slices of the same step ignore them. Each call does one unit of work: the first
+ * slice reads the inputs (no annulus evaluation); each hover slice does at most max_evals fresh
+ * annulus evaluations (plus the replay of the stopped annulus's and trim's earlier ones, which
+ * costs no airfoil lookups); the last slice does the measurement, correction, energy and
+ * outputs (no annulus evaluation). max_evals 0: no limit (the whole step in one call).
+ * All resumable state lives in state->work; nothing static.
+ * @param done set true when the step finished (then *out and the status are the step's), false
+ *        when it needs another call (then QP_OK and *out untouched).
+ * @return as qp_est_step; QP_ERR_NULL also for done == NULL.
+ */
+QP_MUST_CHECK qp_status qp_est_step_slice(const qp_est_config *config, qp_est_state *state,
+                                          const qp_est_inputs *inputs, uint32_t now_ms, uint32_t max_evals,
+                                          qp_est_out *out, bool *done);
 
 #ifdef __cplusplus
 }

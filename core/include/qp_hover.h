@@ -68,6 +68,43 @@ typedef struct {
 /** Secant steps tried before the bracketing march (each one rotor solve, within the bound above). */
 #define QP_HOVER_SECANT_STEPS 6
 
+/** Largest rotor solves one trim hands to its root finders (the bound above plus the stall
+ *  search's two unconditional probes and Brent's one): the size of a trim's replay record. */
+#define QP_HOVER_MAX_TRIM_CALLS (QP_HOVER_MAX_TRIM_SOLVES + 4)
+
+/**
+ * Resumable state of a hover computation cut into slices (qp_est_step_slice): where the trims of
+ * one estimator step stopped. Caller-owned (it lives in qp_est_state); its fields are private to
+ * the library. A slice that runs out of evaluations leaves here the evaluations of the annulus
+ * in progress and the completed rotor solves of the trim in progress, which the next slice
+ * replays (without re-evaluating them) to reach the same point, and the rotor solve's running
+ * sums, from which it resumes at the station it stopped at.
+ */
+typedef struct {
+    uint32_t left;      /**< fresh annulus evaluations this call may still do (when limited) */
+    bool limited;
+    /* the annulus in progress: its evaluations so far (point, residual, status) */
+    uint8_t ann_n, ann_k;
+    qp_real ann_phi[QP_HOVER_MAX_ANNULUS_EVALS + 1], ann_g[QP_HOVER_MAX_ANNULUS_EVALS + 1];
+    qp_status ann_st[QP_HOVER_MAX_ANNULUS_EVALS + 1];
+    /* the rotor solve in progress: the station it stopped at and its sums */
+    bool solve_active;
+    uint8_t solve_i;
+    qp_status solve_st;
+    uint32_t solve_evals;
+    qp_real solve_collective_rad, solve_ct, solve_cp, solve_cpi, solve_cpo, solve_mroot;
+    /* the trim in progress: its completed rotor solves (collective, CT error, status, evaluations) */
+    uint8_t trim_n, trim_k;
+    qp_real trim_x[QP_HOVER_MAX_TRIM_CALLS], trim_f[QP_HOVER_MAX_TRIM_CALLS];
+    qp_status trim_st[QP_HOVER_MAX_TRIM_CALLS];
+    uint32_t trim_used[QP_HOVER_MAX_TRIM_CALLS];
+    qp_hover_result trim_res;   /* the last completed solve's result */
+    /* the vehicle: the main rotor's trim once complete */
+    bool main_done;
+    qp_status main_st;
+    qp_hover_result main_res;
+} qp_hover_resume;
+
 /** Start a workspace cold. @return QP_OK or QP_ERR_NULL. */
 QP_MUST_CHECK qp_status qp_hover_ws_reset(qp_hover_ws *ws);
 

@@ -2,6 +2,7 @@
 #include "qp_estimator.h"
 #include "qp_perf_map_interp.h"
 #include "qp_vehicle_internal.h"
+#include "qp_hover_internal.h" /* HV_YIELD */
 
 #include <string.h>
 
@@ -140,12 +141,8 @@ static qp_real fin(qp_real x, uint32_t *flags)
 }
 
 
-/* The step's working values, passed between its stages. */
-typedef struct {
-    qp_real dt, rho, rpm, spd, climb, praw, pmeas, ceff;
-    bool v_ok, i_ok, hover_done;
-    qp_real *kc; /* the correction factor of this step's branch */
-} step_ctx;
+/* The step's working values, passed between its stages (and kept between its slices). */
+typedef qp_est_work step_ctx;
 
 /* Air data: density from static pressure and temperature, else the sea-level default. */
 static void step_air(const qp_est_config *cfg, qp_est_state *st, const qp_est_inputs *in, uint32_t now, step_ctx *c,
@@ -218,37 +215,50 @@ static void set_budget(const qp_est_config *cfg, qp_est_state *st)
     st->main_ws.evaluations = st->tail_ws.evaluations = 0; /* what this step's trims spend */
 }
 
-/* Predicted electrical power: below the hover speed (with rotors) BEMT with the axial climb or
- * descent rate, tail rotor and drivetrain; else (or when that fails) the map plus the climb term
+/* Whether this step's prediction comes from the BEMT hover branch (below the hover speed, with
+ * rotors). */
+static bool hover_branch(const qp_est_config *cfg, const step_ctx *c)
+{
+    return cfg->main_rotor != NULL && c->spd < cfg->hover_speed_m_s;
+}
+
+/* Predicted electrical power, hover branch: BEMT with the axial climb or descent rate, tail rotor
+ * and drivetrain, resumable (false: the slice's evaluations are spent, call again). */
+static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_est_out *o)
+{
+    qp_hover_op op;
+    if (hover_op(c->rho, c->rpm, c->climb, &op) != QP_OK) return true;
+    qp_power pw;
+    qp_diag dg = {0}; /* read on an error (the rotor named) */
+    if (!c->hover_started) {
+        set_budget(cfg, st);
+        c->hover_started = true;
+    }
+    qp_status hs = qp_vehicle_power_hover_resume(cfg->vehicle, cfg->main_rotor, cfg->tail_rotor, &op, cfg->mass_kg,
+                                                 &st->main_ws, &st->tail_ws, &pw, &dg, &c->resume);
+    if (hs == HV_YIELD) return false;
+    bool hit = st->main_ws.budget_hit || st->tail_ws.budget_hit;
+    o->hover_evaluations = st->main_ws.evaluations + st->tail_ws.evaluations;
+    if (hit) {
+        o->flags |= QP_EST_BUDGET;
+        if (st->have_hover_w) {
+            c->praw = st->last_hover_w;
+            c->hover_done = true;
+        }
+    } else if (!QP_IS_ERROR(hs)) {
+        c->praw = pw.electrical_w;
+        c->hover_done = true;
+        st->last_hover_w = c->praw;
+        st->have_hover_w = true;
+    }
+    return true;
+}
+
+/* Predicted electrical power where the hover branch did not give it: the map plus the climb term
  * through the drivetrain. */
-static void step_predict(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_est_out *o)
+static void step_predict_map(const qp_est_config *cfg, step_ctx *c, qp_est_out *o)
 {
     const qp_vehicle_def *v = cfg->vehicle;
-    c->hover_done = false;
-    if (cfg->main_rotor != NULL && c->spd < cfg->hover_speed_m_s) {
-        qp_hover_op op;
-        if (hover_op(c->rho, c->rpm, c->climb, &op) == QP_OK) {
-            qp_power pw;
-            qp_diag dg = {0}; /* read on an error (the rotor named) */
-            set_budget(cfg, st);
-            qp_status hs = qp_vehicle_power_hover_valid(v, cfg->main_rotor, cfg->tail_rotor, &op, cfg->mass_kg,
-                                                        &st->main_ws, &st->tail_ws, &pw, &dg);
-            bool hit = st->main_ws.budget_hit || st->tail_ws.budget_hit;
-            o->hover_evaluations = st->main_ws.evaluations + st->tail_ws.evaluations;
-            if (hit) {
-                o->flags |= QP_EST_BUDGET;
-                if (st->have_hover_w) {
-                    c->praw = st->last_hover_w;
-                    c->hover_done = true;
-                }
-            } else if (!QP_IS_ERROR(hs)) {
-                c->praw = pw.electrical_w;
-                c->hover_done = true;
-                st->last_hover_w = c->praw;
-                st->have_hover_w = true;
-            }
-        }
-    }
     o->hover_model = c->hover_done;
     if (!c->hover_done) {
         if (QP_IS_ERROR(qp_perf_map_power(cfg->map, c->spd, cfg->mass_kg, c->rho, c->rpm, &c->praw)))
@@ -295,21 +305,22 @@ static void step_first(const qp_est_config *cfg, qp_est_state *st, const qp_est_
  * time constant tau), outliers rejected. */
 static void step_correct(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_est_out *o)
 {
+    qp_real *kc = c->hover_done ? &st->k_hover : &st->k_forward; /* this step's branch's factor */
     if (c->hover_done && !st->learned_hover && st->learned_forward) st->k_hover = st->k_forward;
     if (!c->hover_done && !st->learned_forward && st->learned_hover) st->k_forward = st->k_hover;
     if (c->v_ok && c->i_ok && c->praw > QP_C(1.0) && c->dt > QP_C(0.0)) {
         qp_real ratio = c->pmeas / c->praw;
-        if (qp_fabs(ratio / *c->kc - QP_C(1.0)) > cfg->outlier_ratio) {
+        if (qp_fabs(ratio / *kc - QP_C(1.0)) > cfg->outlier_ratio) {
             o->flags |= QP_EST_OUTLIER;
             st->outliers++;
         } else {
             qp_real g = qp_min(c->dt / cfg->correction_tau_s, QP_C(1.0));
-            *c->kc = qp_clamp(*c->kc + g * (ratio - *c->kc), cfg->correction_min, cfg->correction_max);
+            *kc = qp_clamp(*kc + g * (ratio - *kc), cfg->correction_min, cfg->correction_max);
             if (c->hover_done) st->learned_hover = true;
             else st->learned_forward = true;
         }
     }
-    c->ceff = *c->kc;
+    c->ceff = *kc;
 }
 
 /* Energy: coulomb counting (or the corrected prediction without a current), pulled toward the
@@ -419,41 +430,91 @@ static void step_finite(qp_est_out *o)
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) *all[i] = fin(*all[i], &o->flags);
 }
 
-qp_status qp_est_step(const qp_est_config *config, qp_est_state *state, const qp_est_inputs *inputs, uint32_t now_ms,
-                      qp_est_out *out)
+/* The step's first slice: the inputs latched, air data, rotor speed, motion and regime. */
+static void step_begin(const qp_est_config *cfg, qp_est_state *st, const qp_est_inputs *inputs, uint32_t now_ms)
 {
-    if (config == NULL || state == NULL || inputs == NULL || out == NULL || config->vehicle == NULL ||
-        config->map == NULL)
-        return QP_ERR_NULL;
-    if (!state->configured) return QP_ERR_CONFIG;
-    qp_est_state *st = state;
-    qp_est_out o;
-    memset(&o, 0, sizeof o);
-    step_ctx c;
-    memset(&c, 0, sizeof c);
-    uint32_t rej0 = st->rejected;
-    c.dt = st->initialised && now_ms > st->last_ms ? (qp_real)(now_ms - st->last_ms) * QP_C(0.001) : QP_C(0.0);
-    if (c.dt > QP_C(1.0)) c.dt = QP_C(1.0); /* a long gap is not integrated blindly */
-    step_air(config, st, inputs, now_ms, &c, &o);
-    step_rpm(config, st, inputs, now_ms, &c, &o);
-    step_motion(config, st, inputs, now_ms, &c, &o);
-    step_predict(config, st, &c, &o);
-    step_measure(config, st, inputs, now_ms, &c, &o);
-    c.kc = c.hover_done ? &st->k_hover : &st->k_forward;
-    if (!st->initialised) step_first(config, st, inputs, &c, &o);
-    step_correct(config, st, &c, &o);
-    step_energy(config, st, inputs, &c, &o);
+    step_ctx *c = &st->work;
+    memset(c, 0, sizeof *c);
+    c->inputs = *inputs;
+    c->now_ms = now_ms;
+    c->rejected_before = st->rejected;
+    const qp_est_inputs *in = &c->inputs;
+    qp_est_out *o = &c->out;
+    c->dt = st->initialised && now_ms > st->last_ms ? (qp_real)(now_ms - st->last_ms) * QP_C(0.001) : QP_C(0.0);
+    if (c->dt > QP_C(1.0)) c->dt = QP_C(1.0); /* a long gap is not integrated blindly */
+    step_air(cfg, st, in, now_ms, c, o);
+    step_rpm(cfg, st, in, now_ms, c, o);
+    step_motion(cfg, st, in, now_ms, c, o);
+    c->phase = hover_branch(cfg, c) ? QP_EST_PHASE_HOVER : QP_EST_PHASE_FINISH;
+}
+
+/* The step's last slice: the map where the hover branch gave nothing, measurement, correction,
+ * energy, the map slice and the outputs. */
+static qp_status step_finish(const qp_est_config *cfg, qp_est_state *st, qp_est_out *out)
+{
+    step_ctx *c = &st->work;
+    const qp_est_inputs *in = &c->inputs;
+    qp_est_out *o = &c->out;
+    uint32_t now_ms = c->now_ms;
+    step_predict_map(cfg, c, o);
+    step_measure(cfg, st, in, now_ms, c, o);
+    if (!st->initialised) step_first(cfg, st, in, c, o);
+    step_correct(cfg, st, c, o);
+    step_energy(cfg, st, in, c, o);
     qp_real corr_w[QP_MAP_NV];
     unsigned kbest;
     int krange;
-    step_slice(config, st, &c, corr_w, &kbest, &krange);
-    step_outputs(config, st, &c, corr_w, kbest, krange, &o);
-    if (st->rejected != rej0) o.flags |= QP_EST_REJECTED;
-    if (o.flags) o.flags |= QP_EST_DEGRADED;
-    step_finite(&o);
-    o.rejected_samples = st->rejected;
-    o.outliers = st->outliers;
+    step_slice(cfg, st, c, corr_w, &kbest, &krange);
+    step_outputs(cfg, st, c, corr_w, kbest, krange, o);
+    if (st->rejected != c->rejected_before) o->flags |= QP_EST_REJECTED;
+    if (o->flags) o->flags |= QP_EST_DEGRADED;
+    step_finite(o);
+    o->rejected_samples = st->rejected;
+    o->outliers = st->outliers;
     st->last_ms = now_ms;
-    *out = o;
-    return (o.flags & QP_EST_DEGRADED) ? QP_WARN_MODEL_RANGE : QP_OK;
+    c->phase = QP_EST_PHASE_IDLE;
+    *out = *o;
+    return (o->flags & QP_EST_DEGRADED) ? QP_WARN_MODEL_RANGE : QP_OK;
+}
+
+qp_status qp_est_step_slice(const qp_est_config *config, qp_est_state *state, const qp_est_inputs *inputs,
+                            uint32_t now_ms, uint32_t max_evals, qp_est_out *out, bool *done)
+{
+    if (config == NULL || state == NULL || inputs == NULL || out == NULL || done == NULL ||
+        config->vehicle == NULL || config->map == NULL)
+        return QP_ERR_NULL;
+    if (!state->configured) return QP_ERR_CONFIG;
+    qp_est_state *st = state;
+    step_ctx *c = &st->work;
+    bool limited = max_evals > 0;
+    *done = false;
+    if (c->phase == QP_EST_PHASE_IDLE) {
+        step_begin(config, st, inputs, now_ms);
+        if (limited) return QP_OK;
+    }
+    if (c->phase == QP_EST_PHASE_HOVER) {
+        c->resume.limited = limited;
+        c->resume.left = max_evals;
+        if (!step_hover(config, st, c, &c->out)) return QP_OK;
+        c->phase = QP_EST_PHASE_FINISH;
+        if (limited) return QP_OK;
+    }
+    *done = true;
+    return step_finish(config, st, out);
+}
+
+qp_status qp_est_step(const qp_est_config *config, qp_est_state *state, const qp_est_inputs *inputs, uint32_t now_ms,
+                      qp_est_out *out)
+{
+    if (config == NULL || state == NULL || inputs == NULL || out == NULL) return QP_ERR_NULL;
+    bool done = false;
+    qp_status s;
+    if (state->work.phase != QP_EST_PHASE_IDLE) {
+        /* a sliced step left part-way is finished first (its own inputs), never dropped */
+        qp_est_out pending;
+        s = qp_est_step_slice(config, state, inputs, now_ms, 0, &pending, &done);
+        if (QP_IS_ERROR(s)) return s;
+    }
+    s = qp_est_step_slice(config, state, inputs, now_ms, 0, out, &done);
+    return s;
 }

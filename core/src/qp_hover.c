@@ -18,9 +18,39 @@ typedef struct {
     qp_real f_loss, u, ut, re, mach, phi_last; /* ut: tangential velocity r (1 - a') */
     qp_real sp, cp;                  /* sin and cos of phi_last */
     qp_status st_last;
+    qp_hover_resume *rs;             /* sliced computation (NULL: none) */
 } annulus;
 
 static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g);
+
+/* One evaluation as the solvers see it. Sliced (a->rs): the annulus's evaluations done in an
+ * earlier slice are replayed from the record (same point, residual and status, no airfoil work;
+ * the state left by the fresh evaluation that follows them is what the solve reads), and a fresh
+ * one is refused with HV_YIELD once the slice's evaluations are spent. */
+static qp_status annulus_eval(void *ctx, qp_real phi, qp_real *g)
+{
+    annulus *a = (annulus *)ctx;
+    qp_hover_resume *rs = a->rs;
+    if (rs == NULL) return annulus_residual(a, phi, g);
+    if (rs->ann_k < rs->ann_n) {
+        unsigned k = rs->ann_k++;
+        if (memcmp(&rs->ann_phi[k], &phi, sizeof phi) != 0) return QP_ERR_NO_SOLUTION; /* another path: never expected */
+        a->phi_last = phi;
+        a->st_last = rs->ann_st[k];
+        *g = rs->ann_g[k];
+        return rs->ann_st[k];
+    }
+    if (rs->limited && rs->left == 0) return HV_YIELD;
+    if (rs->ann_n >= QP_HOVER_MAX_ANNULUS_EVALS + 1) return QP_ERR_NO_SOLUTION;
+    if (rs->limited) rs->left--;
+    qp_status st = annulus_residual(a, phi, g);
+    rs->ann_phi[rs->ann_n] = phi;
+    rs->ann_g[rs->ann_n] = *g;
+    rs->ann_st[rs->ann_n] = st;
+    rs->ann_n++;
+    rs->ann_k = rs->ann_n;
+    return st;
+}
 
 /* Leave the annulus state at phi (re-evaluating only if the last evaluation was elsewhere: one
  * more evaluation, counted in *n). */
@@ -29,7 +59,7 @@ static qp_status annulus_at(annulus *a, qp_real phi, unsigned *n)
     if (a->phi_last == phi) return a->st_last;
     qp_real g;
     (*n)++;
-    return annulus_residual(a, phi, &g);
+    return annulus_eval(a, phi, &g);
 }
 
 static qp_real prandtl(qp_real k, qp_real phi_abs)
@@ -115,7 +145,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         /* Warm start: Newton steps with the slope remembered from the last solution, then
          * Brent as soon as the root is bracketed. Usually two or three evaluations. */
         qp_real x0 = phi_prev, g0;
-        s = annulus_residual(a, x0, &g0);
+        s = annulus_eval(a, x0, &g0);
         n++;
         if (QP_IS_ERROR(s)) return s;
         qp_real sl = (*slope < QP_C(0.0) && qp_finite(*slope)) ? *slope : QP_C(-0.1);
@@ -127,7 +157,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
             }
             qp_real x1 = qp_clamp(x0 - g0 / sl, lo, hi_max), g1;
             if (x1 == x0) break;
-            s = annulus_residual(a, x1, &g1);
+            s = annulus_eval(a, x1, &g1);
             n++;
             if (QP_IS_ERROR(s)) return s;
             if (g1 != g0) {
@@ -138,7 +168,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
                 qp_real r;
                 qp_real xa = g0 > QP_C(0.0) ? x0 : x1, fa = g0 > QP_C(0.0) ? g0 : g1;
                 qp_real xb = g0 > QP_C(0.0) ? x1 : x0, fb = g0 > QP_C(0.0) ? g1 : g0;
-                s = qp_root_brent(annulus_residual, a, xa, fa, xb, fb, PHI_TOL, G_TOL,
+                s = qp_root_brent(annulus_eval, a, xa, fa, xb, fb, PHI_TOL, G_TOL,
                                   QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
                 n += nb;
                 if (QP_IS_ERROR(s)) return s;
@@ -159,7 +189,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         }
         /* previous phi too far off: fall back to the full bracket */
     }
-    s = annulus_residual(a, lo, &glo);
+    s = annulus_eval(a, lo, &glo);
     n++;
     if (QP_IS_ERROR(s)) return s;
     if (glo <= QP_C(0.0)) {
@@ -168,12 +198,12 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         *evals = n;
         return s | QP_WARN_NO_LIFT;
     }
-    s = annulus_residual(a, hi, &ghi);
+    s = annulus_eval(a, hi, &ghi);
     n++;
     if (QP_IS_ERROR(s)) return s;
     if (ghi > QP_C(0.0) && hi < hi_max) {
         hi = hi_max;
-        s = annulus_residual(a, hi, &ghi);
+        s = annulus_eval(a, hi, &ghi);
         n++;
         if (QP_IS_ERROR(s)) return s;
     }
@@ -183,7 +213,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         return annulus_at(a, hi, evals) | QP_WARN_NOT_CONVERGED;
     }
     qp_real r;
-    s = qp_root_brent(annulus_residual, a, lo, glo, hi, ghi, PHI_TOL, G_TOL,
+    s = qp_root_brent(annulus_eval, a, lo, glo, hi, ghi, PHI_TOL, G_TOL,
                       QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
     n += nb;
     if (QP_IS_ERROR(s)) return s;
@@ -255,8 +285,57 @@ qp_status hv_check_common(const qp_rotor *rotor, const qp_hover_op *op, qp_hover
 }
 
 /* The solve proper; inputs already validated. */
+/* The running sums of a rotor solve, and where a sliced one resumes (station, sums, status). */
+typedef struct {
+    qp_real ct, cp, cpi, cpo, mroot;
+    uint32_t evals;
+    qp_status st;
+    unsigned i0;
+} solve_sums;
+
+static void sums_resume(qp_hover_resume *rs, qp_real collective, solve_sums *m)
+{
+    memset(m, 0, sizeof *m);
+    if (rs == NULL || !rs->solve_active) {
+        if (rs) rs->ann_n = rs->ann_k = 0;
+        return;
+    }
+    /* the solve this slice resumes is the one it stopped in: same collective by determinism */
+    rs->solve_active = false;
+    if (memcmp(&rs->solve_collective_rad, &collective, sizeof collective) != 0) {
+        rs->ann_n = rs->ann_k = 0;
+        m->st = QP_ERR_NO_SOLUTION;
+        return;
+    }
+    m->ct = rs->solve_ct;
+    m->cp = rs->solve_cp;
+    m->cpi = rs->solve_cpi;
+    m->cpo = rs->solve_cpo;
+    m->mroot = rs->solve_mroot;
+    m->evals = rs->solve_evals;
+    m->st = rs->solve_st;
+    m->i0 = rs->solve_i;
+    rs->ann_k = 0; /* replay the stopped annulus's evaluations */
+}
+
+static qp_status sums_yield(qp_hover_resume *rs, qp_real collective, const solve_sums *m, unsigned i)
+{
+    rs->solve_active = true;
+    rs->solve_i = (uint8_t)i;
+    rs->solve_collective_rad = collective;
+    rs->solve_ct = m->ct;
+    rs->solve_cp = m->cp;
+    rs->solve_cpi = m->cpi;
+    rs->solve_cpo = m->cpo;
+    rs->solve_mroot = m->mroot;
+    rs->solve_evals = m->evals;
+    rs->solve_st = m->st;
+    return HV_YIELD;
+}
+
 static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_real collective, qp_hover_ws *ws,
-                              qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used)
+                              qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used,
+                              qp_hover_resume *rs)
 {
     qp_real omega = op->rotor_speed_rpm * QP_PI / QP_C(30.0);
     qp_real vt = omega * rotor->radius_m;
@@ -265,14 +344,15 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
     bool warm = ws->warm && ws->n == rotor->n;
     qp_real dth = warm ? collective - ws->collective_rad : QP_C(0.0);
     qp_real dlc = warm ? lc - ws->climb_ratio : QP_C(0.0);
-    qp_status st = QP_OK;
-    qp_real ct = QP_C(0.0), cp = QP_C(0.0), cpi = QP_C(0.0), cpo = QP_C(0.0), mroot = QP_C(0.0);
-    uint32_t evals = 0;
+    solve_sums m;
+    sums_resume(rs, collective, &m);
+    if (QP_IS_ERROR(m.st)) return m.st;
     qp_real cd_scale, mom_scale;
     bool options = qp_hover_set_factors(&rotor->physics, &cd_scale, &mom_scale);
-    for (unsigned i = 0; i < rotor->n; i++) {
-        if (max_evals > 0 && evals + QP_HOVER_MAX_ANNULUS_EVALS + 1u > max_evals) return HV_OUT_OF_BUDGET;
+    for (unsigned i = m.i0; i < rotor->n; i++) {
+        if (max_evals > 0 && m.evals + QP_HOVER_MAX_ANNULUS_EVALS + 1u > max_evals) return HV_OUT_OF_BUDGET;
         annulus a;
+        a.rs = rs;
         a.r = rotor->r[i];
         a.sigma = rotor->sigma[i];
         a.theta = collective + rotor->twist_rad[i];
@@ -318,6 +398,8 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
             start = qp_finite(guess) && qp_finite(slope);
         }
         qp_status s = solve_annulus(&a, guess, &slope, start, &phi, &n);
+        if (s == HV_YIELD) return sums_yield(rs, collective, &m, i);
+        if (rs) rs->ann_n = rs->ann_k = 0; /* this annulus is done: the next one records afresh */
         /* per-station warm data in place: station i reads only its own (stack: no copy of ws) */
         ws->dg[i] = slope;
         /* dphi/dtheta lies in [0, 1] for a lifting section (more pitch, more inflow, but less
@@ -325,22 +407,22 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
         if (!warm) ws->dphi_dth[i] = QP_C(0.0);
         else if (qp_fabs(dth) > QP_C(1e-5))
             ws->dphi_dth[i] = qp_clamp((phi - ws->phi[i] - dphi_lc) / dth, QP_C(0.0), QP_C(1.0));
-        evals += n;
-        *used = evals;
+        m.evals += n;
+        *used = m.evals;
         if (QP_IS_ERROR(s)) return s;
-        st |= s;
+        m.st |= s;
         ws->phi[i] = phi;
         /* the annulus state is at phi (solve_annulus ends with annulus_at): its sin and cos */
         qp_real sp = a.sp, cph = a.cp, u2 = a.u * a.u;
         qp_real cfz = a.c.cl * cph - a.c.cd * sp, cfx = a.c.cl * sp + a.c.cd * cph;
         qp_real q = QP_C(0.5) * a.sigma * u2;
         qp_real dct = q * cfz, dcp = q * cfx * a.r;
-        ct += dct * rotor->dr[i];
-        cp += dcp * rotor->dr[i];
-        cpi += q * a.c.cl * sp * a.r * rotor->dr[i];
-        cpo += q * a.c.cd * cph * a.r * rotor->dr[i];
+        m.ct += dct * rotor->dr[i];
+        m.cp += dcp * rotor->dr[i];
+        m.cpi += q * a.c.cl * sp * a.r * rotor->dr[i];
+        m.cpo += q * a.c.cd * cph * a.r * rotor->dr[i];
         qp_real c = rotor->chord_m[i];
-        mroot += QP_C(0.5) * rho * vt * vt * u2 * c * c * a.c.cm * rotor->radius_m * rotor->dr[i];
+        m.mroot += QP_C(0.5) * rho * vt * vt * u2 * c * c * a.c.cm * rotor->radius_m * rotor->dr[i];
         if (stn) {
             stn->r[i] = a.r;
             stn->lambda[i] = a.ut * sp / cph;
@@ -359,43 +441,44 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
     }
     qp_real area = QP_PI * rotor->radius_m * rotor->radius_m;
     qp_hover_result o;
-    o.ct = ct;
-    o.cp = cp;
-    o.cpi = cpi;
-    o.cpo = cpo;
-    o.thrust_n = ct * rho * area * vt * vt;
-    o.power_w = cp * rho * area * vt * vt * vt;
+    o.ct = m.ct;
+    o.cp = m.cp;
+    o.cpi = m.cpi;
+    o.cpo = m.cpo;
+    o.thrust_n = m.ct * rho * area * vt * vt;
+    o.power_w = m.cp * rho * area * vt * vt * vt;
     o.torque_nm = o.power_w / omega;
-    o.fm = (ct > QP_C(0.0) && cp > QP_C(0.0)) ? ct * qp_sqrt(ct) / (qp_sqrt(QP_C(2.0)) * cp) : QP_C(0.0);
+    o.fm = (m.ct > QP_C(0.0) && m.cp > QP_C(0.0)) ? m.ct * qp_sqrt(m.ct) / (qp_sqrt(QP_C(2.0)) * m.cp) : QP_C(0.0);
     o.collective_rad = collective;
     o.sigma_e = rotor->sigma_e;
     o.tip_mach = vt / op->air.speed_of_sound_m_s;
-    o.root_pitching_moment_nm = mroot;
+    o.root_pitching_moment_nm = m.mroot;
     o.power_loading_n_w = o.power_w > QP_C(0.0) ? o.thrust_n / o.power_w : QP_C(0.0);
     o.climb_ratio = lc;
     o.trim_iterations = 1;
-    o.evaluations = evals;
+    o.evaluations = m.evals;
     if (!qp_finite(o.ct) || !qp_finite(o.cp) || !qp_finite(o.cpi) || !qp_finite(o.cpo) ||
         !qp_finite(o.root_pitching_moment_nm) || !qp_finite(o.fm))
         return QP_ERR_NO_SOLUTION;
     if (op->climb_speed_m_s < QP_C(0.0) && o.thrust_n > QP_C(0.0)) {
         qp_real vh = qp_sqrt(o.thrust_n / (QP_C(2.0) * rho * area));
-        if (op->climb_speed_m_s > QP_C(-2.0) * vh) st |= QP_WARN_VORTEX_RING;
+        if (op->climb_speed_m_s > QP_C(-2.0) * vh) m.st |= QP_WARN_VORTEX_RING;
     }
     ws->n = rotor->n;
     ws->collective_rad = collective;
     ws->climb_ratio = lc;
     ws->warm = true;
-    ws->evaluations = evals;
+    ws->evaluations = m.evals;
     *out = o;
-    return st;
+    return m.st;
 }
 
 qp_status hv_solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real collective, qp_hover_ws *ws,
-                   qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used)
+                   qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used,
+                   qp_hover_resume *rs)
 {
     uint32_t spent = 0;
-    qp_status s = hv_solve_run(rotor, op, collective, ws, out, stn, max_evals, &spent);
+    qp_status s = hv_solve_run(rotor, op, collective, ws, out, stn, max_evals, &spent, rs);
     if (used) *used = spent;
     return s;
 }
@@ -408,5 +491,5 @@ qp_status qp_hover_solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real c
     if (s != QP_OK) return s;
     if (!qp_finite(collective_rad)) return hv_fail(diag, "collective_rad", QP_ERR_NONFINITE);
     if (qp_fabs(collective_rad) > QP_C(60.0) * QP_DEG) return hv_fail(diag, "collective_rad", QP_ERR_RANGE);
-    return hv_solve(rotor, op, collective_rad, ws, out, stations, 0, NULL);
+    return hv_solve(rotor, op, collective_rad, ws, out, stations, 0, NULL, NULL);
 }

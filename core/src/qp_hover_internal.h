@@ -35,6 +35,15 @@ qp_status hv_check_common(const qp_rotor *rotor, const qp_hover_op *op, qp_hover
  * unless QP_HOVER_MAX_ANNULUS_EVALS more evaluations stay within it (HV_OUT_OF_BUDGET).
  * *used (may be NULL): evaluations spent, also on an error. */
 qp_status hv_solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real collective, qp_hover_ws *ws,
-                   qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used);
+                   qp_hover_result *out, qp_hover_stations *stn, uint32_t max_evals, uint32_t *used,
+                   qp_hover_resume *rs);
+
+/* Internal status of a sliced computation (rs->limited): the slice's evaluations are spent; the
+ * state to resume from is in *rs, *ws's per-station data of the annulus in progress untouched. */
+#define HV_YIELD (-101)
+
+/* qp_hover_trim, resumable when rs is not NULL (HV_YIELD: call again with the same arguments). */
+qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                  qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs);
 
 #endif

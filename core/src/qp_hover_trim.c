@@ -13,6 +13,7 @@ typedef struct {
     qp_status last_st;
     unsigned solves, done; /* rotor solves started, completed */
     uint32_t evals, budget; /* annulus evaluations spent; budget (0: none) */
+    qp_hover_resume *rs;    /* sliced (NULL: not) */
 } trim_ctx;
 
 /* The evaluations a solve may still spend: 0 without a budget, else at least 1 (which no
@@ -28,19 +29,60 @@ static uint32_t trim_left(const trim_ctx *t)
 #define TH_MAX (QP_C(45.0) * QP_DEG)
 #define MAX_SOLVES QP_HOVER_MAX_TRIM_SOLVES
 
+/* Sliced: a rotor solve completed in an earlier slice, replayed from the record (its CT error,
+ * status and evaluations; its effects on the workspace are there already). */
+static bool trim_replay(trim_ctx *t, qp_real theta, qp_real *f, qp_status *s, uint32_t *used)
+{
+    qp_hover_resume *rs = t->rs;
+    if (rs == NULL || rs->trim_k >= rs->trim_n) return false;
+    unsigned k = rs->trim_k++;
+    *used = rs->trim_used[k];
+    *s = rs->trim_st[k];
+    *f = rs->trim_f[k];
+    if (k + 1u == rs->trim_n) t->res = rs->trim_res; /* read when the budget stops the next one */
+    if (memcmp(&rs->trim_x[k], &theta, sizeof theta) != 0) *s = QP_ERR_NO_SOLUTION; /* another path: never expected */
+    return true;
+}
+
+static void trim_record(trim_ctx *t, qp_real theta, qp_real f, qp_status s, uint32_t used)
+{
+    qp_hover_resume *rs = t->rs;
+    if (rs == NULL) return;
+    /* the bound holds by the trim's limits (QP_HOVER_MAX_TRIM_CALLS); never past the record */
+    if (rs->trim_n < QP_HOVER_MAX_TRIM_CALLS) {
+        rs->trim_x[rs->trim_n] = theta;
+        rs->trim_f[rs->trim_n] = f;
+        rs->trim_st[rs->trim_n] = s;
+        rs->trim_used[rs->trim_n] = used;
+        rs->trim_n++;
+        if (!QP_IS_ERROR(s)) rs->trim_res = t->res;
+    }
+    rs->trim_k = rs->trim_n;
+}
+
 static qp_status trim_fn(void *ctx, qp_real theta, qp_real *f)
 {
     trim_ctx *t = (trim_ctx *)ctx;
     uint32_t used;
-    qp_status s = hv_solve(t->rotor, t->op, theta, t->ws, &t->res, NULL, trim_left(t), &used);
-    t->evals += used;
+    qp_real fr = QP_C(0.0);
+    qp_status s;
+    if (trim_replay(t, theta, &fr, &s, &used)) {
+        t->evals += used;
+    } else {
+        s = hv_solve(t->rotor, t->op, theta, t->ws, &t->res, NULL, trim_left(t), &used, t->rs);
+        if (s == HV_YIELD) return s;
+        t->evals += used;
+        if (s == HV_OUT_OF_BUDGET) return s;
+        if (!QP_IS_ERROR(s)) fr = t->res.ct - t->ct_target;
+        trim_record(t, theta, fr, s, used);
+    }
     if (s == HV_OUT_OF_BUDGET) return s;
     t->last_x = theta;
     t->last_st = s;
     t->solves++;
     if (QP_IS_ERROR(s)) return s;
     t->done++;
-    *f = t->res.ct - t->ct_target;
+    *f = fr;
     /* Warnings of intermediate iterates (e.g. an annulus without lift at a low trial pitch) do
      * not describe the answer: only the final solve's status is reported. */
     return QP_OK;
@@ -245,7 +287,8 @@ static qp_status trim_run(trim_ctx *t, qp_real vt, qp_hover_result *out, qp_hove
         s = t->last_st;
     } else {
         uint32_t used;
-        s = hv_solve(rotor, op, x, ws, out, stations, trim_left(t), &used);
+        s = hv_solve(rotor, op, x, ws, out, stations, trim_left(t), &used, t->rs);
+        if (s == HV_YIELD) return s;
         t->evals += used;
         if (QP_IS_ERROR(s)) return s;
         solves++;
@@ -267,6 +310,12 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
                         qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stations,
                         qp_diag *diag)
 {
+    return hv_trim(rotor, op, thrust_n, ws, out, stations, diag, NULL);
+}
+
+qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                  qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs)
+{
     qp_status s = hv_check_common(rotor, op, ws, out, diag);
     if (s != QP_OK) return s;
     if (!qp_finite(thrust_n)) return hv_fail(diag, "thrust_n", QP_ERR_NONFINITE);
@@ -285,8 +334,12 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     t.ct_target = thrust_n / (op->air.density_kg_m3 * area * vt * vt);
     t.ftol = CT_RTOL * t.ct_target;
     t.budget = ws->eval_budget;
+    t.rs = rs;
+    if (rs) rs->trim_k = 0; /* replay this trim's completed solves from the first */
     ws->budget_hit = false;
     s = trim_run(&t, vt, out, stations);
+    if (s == HV_YIELD) return s;
+    if (rs) rs->trim_n = rs->trim_k = 0; /* finished: the next trim records afresh */
     ws->evaluations = t.evals; /* the whole trim's, also when stopped */
     if (s != HV_OUT_OF_BUDGET) return s;
     /* Out of budget: the last complete rotor solve, flagged (ws keeps its collective; the annuli

@@ -26,6 +26,13 @@ qp_status qp_vehicle_power_hover_valid(const qp_vehicle_def *v, const qp_rotor *
                                        const qp_rotor *tail_rotor, const qp_hover_op *op,
                                        qp_real mass_kg, qp_hover_ws *main_ws, qp_hover_ws *tail_ws,
                                        qp_power *out, qp_diag *d);
+/* The same, resumable when rs is not NULL: HV_YIELD (qp_hover_internal.h) when the slice's
+ * evaluations are spent; call again with the same arguments (rs->main_done holds the main
+ * rotor's finished trim). */
+qp_status qp_vehicle_power_hover_resume(const qp_vehicle_def *v, const qp_rotor *main_rotor,
+                                        const qp_rotor *tail_rotor, const qp_hover_op *op, qp_real mass_kg,
+                                        qp_hover_ws *main_ws, qp_hover_ws *tail_ws, qp_power *out, qp_diag *d,
+                                        qp_hover_resume *rs);
 
 /* Shared by the hover and the forward power (qp_vehicle_power_hover.c): the checks of the mass and
  * the rotor speeds, the tail as a hovering rotor, the drivetrain and the final finiteness check,

@@ -2,6 +2,7 @@
  * drivetrain. Its own translation unit, so that an onboard hover path links no forward-flight
  * code even without section garbage collection. */
 #include "qp_vehicle_internal.h"
+#include "qp_hover_internal.h"
 #include "qp_math.h"
 
 #include <string.h>
@@ -37,18 +38,25 @@ qp_status qp_vehicle_tail_error(qp_status s, qp_diag *d)
 }
 
 /* Tail rotor as a hovering rotor (BEMT) at the anti-torque thrust. */
-qp_status qp_vehicle_tail_hover(const qp_vehicle_def *v, const qp_rotor *tr, const qp_hover_op *op, qp_real thrust_n,
-                            qp_hover_ws *tws, qp_real *power_w, uint32_t *evaluations, qp_diag *d)
+static qp_status tail_hover(const qp_vehicle_def *v, const qp_rotor *tr, const qp_hover_op *op, qp_real thrust_n,
+                            qp_hover_ws *tws, qp_real *power_w, uint32_t *evaluations, qp_diag *d, qp_hover_resume *rs)
 {
     qp_hover_op top = *op;
     top.rotor_speed_rpm = op->rotor_speed_rpm * v->tail_gear_ratio;
     top.climb_speed_m_s = QP_C(0.0);
     qp_hover_result th;
-    qp_status ts = qp_hover_trim(tr, &top, thrust_n, tws, &th, NULL, d);
+    qp_status ts = hv_trim(tr, &top, thrust_n, tws, &th, NULL, d, rs);
+    if (ts == HV_YIELD) return ts;
     if (QP_IS_ERROR(ts)) return qp_vehicle_tail_error(ts, d);
     *power_w = th.power_w;
     *evaluations += th.evaluations;
     return ts;
+}
+
+qp_status qp_vehicle_tail_hover(const qp_vehicle_def *v, const qp_rotor *tr, const qp_hover_op *op, qp_real thrust_n,
+                                qp_hover_ws *tws, qp_real *power_w, uint32_t *evaluations, qp_diag *d)
+{
+    return tail_hover(v, tr, op, thrust_n, tws, power_w, evaluations, d, NULL);
 }
 
 qp_status qp_vehicle_power_finish(const qp_vehicle_def *v, qp_power *p, qp_status st, qp_power *out, qp_diag *d)
@@ -65,13 +73,33 @@ qp_status qp_vehicle_power_hover_valid(const qp_vehicle_def *v, const qp_rotor *
                                        const qp_hover_op *op, qp_real mass_kg, qp_hover_ws *main_ws,
                                        qp_hover_ws *tail_ws, qp_power *out, qp_diag *d)
 {
+    return qp_vehicle_power_hover_resume(v, main_rotor, tail_rotor, op, mass_kg, main_ws, tail_ws, out, d, NULL);
+}
+
+qp_status qp_vehicle_power_hover_resume(const qp_vehicle_def *v, const qp_rotor *main_rotor,
+                                        const qp_rotor *tail_rotor, const qp_hover_op *op, qp_real mass_kg,
+                                        qp_hover_ws *main_ws, qp_hover_ws *tail_ws, qp_power *out, qp_diag *d,
+                                        qp_hover_resume *rs)
+{
     qp_status s = qp_vehicle_check_mass(v, mass_kg, d);
     if (s == QP_OK) s = qp_vehicle_check_rotor_speed(v, op->rotor_speed_rpm, d);
     if (s != QP_OK) return s;
     qp_power p;
     memset(&p, 0, sizeof p);
     qp_hover_result h;
-    qp_status st = qp_hover_trim(main_rotor, op, mass_kg * QP_G0 * v->download_factor, main_ws, &h, NULL, d);
+    qp_status st;
+    if (rs && rs->main_done) { /* sliced: the main rotor's trim finished in an earlier slice */
+        h = rs->main_res;
+        st = rs->main_st;
+    } else {
+        st = hv_trim(main_rotor, op, mass_kg * QP_G0 * v->download_factor, main_ws, &h, NULL, d, rs);
+        if (st == HV_YIELD) return st;
+        if (rs && !QP_IS_ERROR(st)) {
+            rs->main_done = true;
+            rs->main_res = h;
+            rs->main_st = st;
+        }
+    }
     if (QP_IS_ERROR(st)) {
         if (d && d->field && !strcmp(d->field, "rotor")) d->field = "main_rotor";
         return st;
@@ -83,7 +111,7 @@ qp_status qp_vehicle_power_hover_valid(const qp_vehicle_def *v, const qp_rotor *
     /* tail rotor: the anti-torque thrust */
     qp_real q = p.main_shaft_w / (op->rotor_speed_rpm * QP_PI / QP_C(30.0));
     p.tail_thrust_n = qp_max(q / v->tail_arm_m, QP_C(0.01));
-    qp_status ts = qp_vehicle_tail_hover(v, tail_rotor, op, p.tail_thrust_n, tail_ws, &p.tail_shaft_w, &p.evaluations, d);
+    qp_status ts = tail_hover(v, tail_rotor, op, p.tail_thrust_n, tail_ws, &p.tail_shaft_w, &p.evaluations, d, rs);
     if (QP_IS_ERROR(ts)) return ts;
     return qp_vehicle_power_finish(v, &p, st | (ts & (QP_WARN_STALL | QP_WARN_NOT_CONVERGED | QP_WARN_MODEL_RANGE)), out, d);
 }

@@ -112,7 +112,15 @@ nst=$(( $(val main_stations "$out/clean.report") + $(val tail_stations "$out/cle
 bound=$(( 12 * nst + 130 ))
 echo "  issue 16: worst step $wi instructions (target <= 100,000); mean $mi (target <= 60,000)"
 echo "  issue 16: worst step $we annulus evaluations; by construction at most $bound (12 per station + 2 x 65; target <= 2 x measured worst = $((2 * we)))"
-echo "  issue 16: stack used $used B (target <= 2048); sliced step: not built (largest slice target <= 25,000)"
+echo "  issue 16: stack used $used B (target <= 2048)"
+# the sliced step: every step run again in slices of slice_evals evaluations (its outputs published)
+sn=$(val slice_evals "$out/clean.report"); sw=$(val worst_slice_cycles "$out/clean.report")
+swi=$(awk -v c="$sw" 'BEGIN { printf "%.0f", c / 0.168 }')
+sm=$(val mean_sliced_step_cycles "$out/clean.report"); smi=$(awk -v c="$sm" 'BEGIN { printf "%.0f", c / 0.168 }')
+echo "  issue 16: largest slice $swi instructions at $sn evaluations per slice (target <= 25,000); $(val most_slices "$out/clean.report") slices at most per step; a sliced step $smi instructions on average (unsliced $mi)"
+mm=$(val slice_mismatches "$out/clean.report")
+[ "${mm:-1}" -eq 0 ] && ok "sliced steps identical to the unsliced ones, field by field ($steps steps)" || bad "sliced steps differ from the unsliced: $mm"
+[ "$swi" -le 25000 ] && ok "largest slice within 25,000 instructions ($swi)" || echo "  NOTE: largest slice $swi instructions, over the 25,000 target"
 [ "$we" -le "$bound" ] && ok "worst step within its bound by construction" || bad "worst step $we evaluations over the bound $bound"
 echo "$pass passed, $fail failed, $skipped skipped"
 [ "$fail" -eq 0 ]
