@@ -147,6 +147,10 @@ int main(void)
     report("slice_evals", app.slice_evals);
     report("worst_slice_cycles", app.worst_slice_cycles);
     report("worst_slice_step", app.worst_slice_index);
+    report("worst_slice_begin_cycles", app.worst_phase_cycles[QP_EST_PHASE_IDLE]);
+    report("worst_slice_hover_cycles", app.worst_phase_cycles[QP_EST_PHASE_HOVER]);
+    report("worst_slice_finish_cycles", app.worst_phase_cycles[QP_EST_PHASE_FINISH]);
+    report("worst_slice_outputs_cycles", app.worst_phase_cycles[QP_EST_PHASE_OUTPUTS]);
     report("most_slices", app.most_slices);
     report("slice_mismatches", app.slice_mismatches);
     report("mean_sliced_step_cycles", app.steps ? (uint32_t)(app.total_slice_cycles / app.steps) : 0);

@@ -151,10 +151,12 @@ static void step_sliced(qp_app *a, uint32_t now, qp_status s_ref, const qp_est_o
     qp_status s = QP_OK;
     qp_est_out o;
     while (!done && !QP_IS_ERROR(s)) {
+        unsigned ph = (unsigned)a->slice_state->work.phase & 3u;
         uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
         s = qp_est_step_slice(a->cfg, a->slice_state, &a->in, now, a->slice_evals, &o, &done);
         uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
         a->total_slice_cycles += c;
+        if (c > a->worst_phase_cycles[ph]) a->worst_phase_cycles[ph] = c;
         if (c > a->worst_slice_cycles) {
             a->worst_slice_cycles = c;
             a->worst_slice_index = a->steps;

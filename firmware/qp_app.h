@@ -80,6 +80,7 @@ typedef struct {
      * ones published */
     qp_est_state *slice_state;
     uint32_t slice_evals, worst_slice_cycles, worst_slice_index, most_slices, slice_mismatches;
+    uint32_t worst_phase_cycles[4]; /* the largest slice of each qp_est_phase it started in */
     uint64_t total_slice_cycles;
 } qp_app;
 

@@ -86,7 +86,8 @@ typedef struct {
 typedef enum {
     QP_EST_PHASE_IDLE = 0,   /**< no step in progress */
     QP_EST_PHASE_HOVER = 1,  /**< inputs read; the hover branch's trims in progress */
-    QP_EST_PHASE_FINISH = 2  /**< prediction known; measurement, correction, energy, outputs left */
+    QP_EST_PHASE_FINISH = 2, /**< prediction known; measurement, correction, energy, map slice left */
+    QP_EST_PHASE_OUTPUTS = 3 /**< the endurance and range at the best speeds left */
 } qp_est_phase;
 
 /** A step in progress: its latched inputs and working values (private to the library). */
@@ -95,10 +96,13 @@ typedef struct {
     qp_est_inputs inputs;          /**< copied at the step's first slice */
     uint32_t now_ms;
     qp_real dt, rho, rpm, spd, climb, praw, pmeas, ceff;
-    bool v_ok, i_ok, hover_done, hover_started;
+    bool v_ok, i_ok, hover_done, hover_started, sliced;
     uint32_t rejected_before;
+    qp_real corr_w[QP_MAP_NV];     /**< the corrected map slice */
+    unsigned kbest;
+    int krange;
     qp_est_out out;                /**< the outputs as the stages fill them */
-    qp_hover_resume resume;        /**< where the hover branch's trims stopped */
+    qp_hover_resume resume;        /**< where the hover branch's trims stopped (last: not cleared) */
 } qp_est_work;
 
 /** Persistent state (caller-owned; a reset mid-flight re-initialises from the voltage). */
@@ -163,8 +167,9 @@ QP_MUST_CHECK qp_status qp_est_step(const qp_est_config *config, qp_est_state *s
  * the later slices of the same step ignore them. Each call does one unit of work: the first
  * slice reads the inputs (no annulus evaluation); each hover slice does at most max_evals fresh
  * annulus evaluations (plus the replay of the stopped annulus's and trim's earlier ones, which
- * costs no airfoil lookups); the last slice does the measurement, correction, energy and
- * outputs (no annulus evaluation). max_evals 0: no limit (the whole step in one call).
+ * costs no airfoil lookups); the next slice does the measurement, correction, energy, map slice
+ * and the endurance now, the last the endurance and range at the best speeds (no annulus
+ * evaluation in either). max_evals 0: no limit (the whole step in one call).
  * All resumable state lives in state->work; nothing static.
  * @param done set true when the step finished (then *out and the status are the step's), false
  *        when it needs another call (then QP_OK and *out untouched).

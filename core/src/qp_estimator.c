@@ -4,6 +4,7 @@
 #include "qp_vehicle_internal.h"
 #include "qp_hover_internal.h" /* HV_YIELD */
 
+#include <stddef.h>
 #include <string.h>
 
 /* Default work budget of the hover branch, annulus evaluations per station and step. Measured
@@ -224,8 +225,9 @@ static bool hover_branch(const qp_est_config *cfg, const step_ctx *c)
 
 /* Predicted electrical power, hover branch: BEMT with the axial climb or descent rate, tail rotor
  * and drivetrain, resumable (false: the slice's evaluations are spent, call again). */
-static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_est_out *o)
+static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_hover_resume *rs)
 {
+    qp_est_out *o = &c->out;
     qp_hover_op op;
     if (hover_op(c->rho, c->rpm, c->climb, &op) != QP_OK) return true;
     qp_power pw;
@@ -235,7 +237,7 @@ static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, 
         c->hover_started = true;
     }
     qp_status hs = qp_vehicle_power_hover_resume(cfg->vehicle, cfg->main_rotor, cfg->tail_rotor, &op, cfg->mass_kg,
-                                                 &st->main_ws, &st->tail_ws, &pw, &dg, &c->resume);
+                                                 &st->main_ws, &st->tail_ws, &pw, &dg, rs);
     if (hs == HV_YIELD) return false;
     bool hit = st->main_ws.budget_hit || st->tail_ws.budget_hit;
     o->hover_evaluations = st->main_ws.evaluations + st->tail_ws.evaluations;
@@ -391,9 +393,8 @@ static qp_real energy_at(const qp_vehicle_def *v, qp_real soc, qp_real power_w)
     return power_w >= QP_C(0.0) && qp_finite(power_w) ? qp_battery_energy_valid(v, soc, power_w) : QP_C(0.0);
 }
 
-/* Powers, energy, endurance now and at the best-endurance speed, range at the best-range speed. */
-static void step_outputs(const qp_est_config *cfg, const qp_est_state *st, const step_ctx *c, const qp_real *corr_w,
-                         unsigned kbest, int krange, qp_est_out *o)
+/* Powers, energy and endurance now. */
+static void step_outputs_now(const qp_est_config *cfg, const qp_est_state *st, const step_ctx *c, qp_est_out *o)
 {
     const qp_vehicle_def *v = cfg->vehicle;
     qp_real pcorr = c->praw * c->ceff;
@@ -409,6 +410,15 @@ static void step_outputs(const qp_est_config *cfg, const qp_est_state *st, const
     o->energy_j = e;
     o->endurance_now_s = pcorr > QP_C(1.0) ? e / pcorr : QP_C(0.0);
     o->endurance_raw_s = c->praw > QP_C(1.0) ? eraw / c->praw : QP_C(0.0);
+}
+
+/* Endurance at the best-endurance speed, range at the best-range speed. */
+static void step_outputs_best(const qp_est_config *cfg, const qp_est_state *st, const step_ctx *c, qp_est_out *o)
+{
+    const qp_vehicle_def *v = cfg->vehicle;
+    const qp_real *corr_w = c->corr_w;
+    unsigned kbest = c->kbest;
+    int krange = c->krange;
     qp_real pb = corr_w[kbest], eb = energy_at(v, st->soc, pb);
     o->best_endurance_speed_m_s = (qp_real)cfg->map->speed_m_s[kbest];
     o->endurance_best_s = pb > QP_C(1.0) ? eb / pb : QP_C(0.0);
@@ -434,7 +444,9 @@ static void step_finite(qp_est_out *o)
 static void step_begin(const qp_est_config *cfg, qp_est_state *st, const qp_est_inputs *inputs, uint32_t now_ms)
 {
     step_ctx *c = &st->work;
-    memset(c, 0, sizeof *c);
+    memset(c, 0, offsetof(step_ctx, resume)); /* the resumable record: its counters only */
+    c->resume.ann_n = c->resume.ann_k = c->resume.trim_n = c->resume.trim_k = 0;
+    c->resume.solve_active = c->resume.main_done = false;
     c->inputs = *inputs;
     c->now_ms = now_ms;
     c->rejected_before = st->rejected;
@@ -448,30 +460,35 @@ static void step_begin(const qp_est_config *cfg, qp_est_state *st, const qp_est_
     c->phase = hover_branch(cfg, c) ? QP_EST_PHASE_HOVER : QP_EST_PHASE_FINISH;
 }
 
-/* The step's last slice: the map where the hover branch gave nothing, measurement, correction,
- * energy, the map slice and the outputs. */
-static qp_status step_finish(const qp_est_config *cfg, qp_est_state *st, qp_est_out *out)
+/* After the prediction: the map where the hover branch gave nothing, measurement, correction,
+ * energy, the map slice and the endurance now. */
+static void step_finish(const qp_est_config *cfg, qp_est_state *st)
 {
     step_ctx *c = &st->work;
     const qp_est_inputs *in = &c->inputs;
     qp_est_out *o = &c->out;
-    uint32_t now_ms = c->now_ms;
     step_predict_map(cfg, c, o);
-    step_measure(cfg, st, in, now_ms, c, o);
+    step_measure(cfg, st, in, c->now_ms, c, o);
     if (!st->initialised) step_first(cfg, st, in, c, o);
     step_correct(cfg, st, c, o);
     step_energy(cfg, st, in, c, o);
-    qp_real corr_w[QP_MAP_NV];
-    unsigned kbest;
-    int krange;
-    step_slice(cfg, st, c, corr_w, &kbest, &krange);
-    step_outputs(cfg, st, c, corr_w, kbest, krange, o);
+    step_slice(cfg, st, c, c->corr_w, &c->kbest, &c->krange);
+    step_outputs_now(cfg, st, c, o);
+    c->phase = QP_EST_PHASE_OUTPUTS;
+}
+
+/* The step's last slice: the best speeds' endurance and range, the flags, the finiteness check. */
+static qp_status step_end(const qp_est_config *cfg, qp_est_state *st, qp_est_out *out)
+{
+    step_ctx *c = &st->work;
+    qp_est_out *o = &c->out;
+    step_outputs_best(cfg, st, c, o);
     if (st->rejected != c->rejected_before) o->flags |= QP_EST_REJECTED;
     if (o->flags) o->flags |= QP_EST_DEGRADED;
     step_finite(o);
     o->rejected_samples = st->rejected;
     o->outliers = st->outliers;
-    st->last_ms = now_ms;
+    st->last_ms = c->now_ms;
     c->phase = QP_EST_PHASE_IDLE;
     *out = *o;
     return (o->flags & QP_EST_DEGRADED) ? QP_WARN_MODEL_RANGE : QP_OK;
@@ -493,14 +510,20 @@ qp_status qp_est_step_slice(const qp_est_config *config, qp_est_state *state, co
         if (limited) return QP_OK;
     }
     if (c->phase == QP_EST_PHASE_HOVER) {
+        /* the record is kept only once a slice may stop part-way (then until the step ends) */
+        c->sliced = c->sliced || limited;
         c->resume.limited = limited;
         c->resume.left = max_evals;
-        if (!step_hover(config, st, c, &c->out)) return QP_OK;
+        if (!step_hover(config, st, c, c->sliced ? &c->resume : NULL)) return QP_OK;
         c->phase = QP_EST_PHASE_FINISH;
         if (limited) return QP_OK;
     }
+    if (c->phase == QP_EST_PHASE_FINISH) {
+        step_finish(config, st);
+        if (limited) return QP_OK;
+    }
     *done = true;
-    return step_finish(config, st, out);
+    return step_end(config, st, out);
 }
 
 qp_status qp_est_step(const qp_est_config *config, qp_est_state *state, const qp_est_inputs *inputs, uint32_t now_ms,

@@ -40,9 +40,10 @@ static qp_status annulus_eval(void *ctx, qp_real phi, qp_real *g)
         *g = rs->ann_g[k];
         return rs->ann_st[k];
     }
-    if (rs->limited && rs->left == 0) return HV_YIELD;
+    if (!rs->limited) return annulus_residual(a, phi, g); /* cannot stop: nothing to record */
+    if (rs->left == 0) return HV_YIELD;
     if (rs->ann_n >= QP_HOVER_MAX_ANNULUS_EVALS + 1) return QP_ERR_NO_SOLUTION;
-    if (rs->limited) rs->left--;
+    rs->left--;
     qp_status st = annulus_residual(a, phi, g);
     rs->ann_phi[rs->ann_n] = phi;
     rs->ann_g[rs->ann_n] = *g;

@@ -47,7 +47,7 @@ static bool trim_replay(trim_ctx *t, qp_real theta, qp_real *f, qp_status *s, ui
 static void trim_record(trim_ctx *t, qp_real theta, qp_real f, qp_status s, uint32_t used)
 {
     qp_hover_resume *rs = t->rs;
-    if (rs == NULL) return;
+    if (rs == NULL || !rs->limited) return; /* cannot stop: nothing to replay */
     /* the bound holds by the trim's limits (QP_HOVER_MAX_TRIM_CALLS); never past the record */
     if (rs->trim_n < QP_HOVER_MAX_TRIM_CALLS) {
         rs->trim_x[rs->trim_n] = theta;

@@ -118,6 +118,9 @@ sn=$(val slice_evals "$out/clean.report"); sw=$(val worst_slice_cycles "$out/cle
 swi=$(awk -v c="$sw" 'BEGIN { printf "%.0f", c / 0.168 }')
 sm=$(val mean_sliced_step_cycles "$out/clean.report"); smi=$(awk -v c="$sm" 'BEGIN { printf "%.0f", c / 0.168 }')
 echo "  issue 16: largest slice $swi instructions at $sn evaluations per slice (target <= 25,000); $(val most_slices "$out/clean.report") slices at most per step; a sliced step $smi instructions on average (unsliced $mi)"
+for k in begin hover finish outputs; do
+  printf '  largest %s slice %s instructions\n' $k "$(awk -v c="$(val worst_slice_${k}_cycles "$out/clean.report")" 'BEGIN { printf "%.0f", c / 0.168 }')"
+done
 mm=$(val slice_mismatches "$out/clean.report")
 [ "${mm:-1}" -eq 0 ] && ok "sliced steps identical to the unsliced ones, field by field ($steps steps)" || bad "sliced steps differ from the unsliced: $mm"
 [ "$swi" -le 25000 ] && ok "largest slice within 25,000 instructions ($swi)" || echo "  NOTE: largest slice $swi instructions, over the 25,000 target"
