@@ -75,13 +75,13 @@ int main(void)
     qp_diag d;
     {
         /* one trimmed hover solve of the main rotor, cold and then warm (82.42 N, 1500 rpm) */
-        qp_hover_op hop;
+        static qp_hover_op hop; /* static: main's frame lies under every other on the stack */
         memset(&hop, 0, sizeof hop);
         hop.rotor_speed_rpm = 1500.0f;
         hop.tip_loss = hop.root_loss = true;
         if (qp_atmosphere_isa(250.0f, 15.0f, &hop.air, &d) != QP_OK) qp_board_semihost_exit(5);
         static qp_hover_ws ws;
-        qp_hover_result r;
+        static qp_hover_result r;
         if (qp_hover_ws_reset(&ws) != QP_OK) qp_board_semihost_exit(5);
         uint32_t c0 = h->cycles(h->ctx);
         qp_status s1 = qp_hover_trim(&vehicle.main_rotor, &hop, 82.42f, &ws, &r, NULL, &d);
@@ -95,7 +95,7 @@ int main(void)
     }
     {
         /* a HEARTBEAT tells the test harness the UART is up before it starts sending */
-        uint8_t f[QP_MAV_MAX_FRAME];
+        static uint8_t f[QP_MAV_MAX_FRAME];
         size_t n = qp_mav_heartbeat(f, 0, 1, 191);
         h->telemetry_out(h->ctx, f, n);
     }
@@ -147,6 +147,11 @@ int main(void)
     report("slice_evals", app.slice_evals);
     report("worst_slice_cycles", app.worst_slice_cycles);
     report("worst_slice_step", app.worst_slice_index);
+    report("worst_slice_fresh_evals", app.worst_slice_work[0]);
+    report("worst_slice_replayed_evals", app.worst_slice_work[1]);
+    report("worst_slice_replayed_solves", app.worst_slice_work[2]);
+    report("most_replayed_evals", app.most_replayed_evals);
+    report("most_replayed_solves", app.most_replayed_solves);
     report("worst_slice_begin_cycles", app.worst_phase_cycles[QP_EST_PHASE_IDLE]);
     report("worst_slice_hover_cycles", app.worst_phase_cycles[QP_EST_PHASE_HOVER]);
     report("worst_slice_finish_cycles", app.worst_phase_cycles[QP_EST_PHASE_FINISH]);

@@ -143,38 +143,46 @@ static bool same_out(const qp_est_out *x, const qp_est_out *y)
 }
 
 /* The step again in slices on the second state, each slice timed. */
-static void step_sliced(qp_app *a, uint32_t now, qp_status s_ref, const qp_est_out *ref)
+static void step_sliced(qp_app *a, uint32_t now, qp_status s_ref)
 {
     const qp_hal_ops *h = a->hal;
     bool done = false;
     uint32_t n = 0;
     qp_status s = QP_OK;
-    qp_est_out o;
+    qp_est_out *o = &a->slice_out;
     while (!done && !QP_IS_ERROR(s)) {
         unsigned ph = (unsigned)a->slice_state->work.phase & 3u;
         uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
-        s = qp_est_step_slice(a->cfg, a->slice_state, &a->in, now, a->slice_evals, &o, &done);
+        s = qp_est_step_slice(a->cfg, a->slice_state, &a->in, now, a->slice_evals, o, &done);
         uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
         a->total_slice_cycles += c;
         if (c > a->worst_phase_cycles[ph]) a->worst_phase_cycles[ph] = c;
+        const qp_hover_resume *rs = &a->slice_state->work.resume;
+        bool hover = ph == QP_EST_PHASE_HOVER;
+        uint32_t fresh = hover ? a->slice_evals - rs->left : 0, re = hover ? rs->replayed_evals : 0,
+                 rsol = hover ? rs->replayed_solves : 0;
+        if (re > a->most_replayed_evals) a->most_replayed_evals = re;
+        if (rsol > a->most_replayed_solves) a->most_replayed_solves = rsol;
         if (c > a->worst_slice_cycles) {
             a->worst_slice_cycles = c;
             a->worst_slice_index = a->steps;
+            a->worst_slice_work[0] = fresh;
+            a->worst_slice_work[1] = re;
+            a->worst_slice_work[2] = rsol;
         }
         n++;
     }
     if (n > a->most_slices) a->most_slices = n;
-    if (s != s_ref || (!QP_IS_ERROR(s) && !same_out(&o, ref))) a->slice_mismatches++;
-    if (!QP_IS_ERROR(s)) a->out = o;
+    if (s != s_ref || (!QP_IS_ERROR(s) && !same_out(o, &a->out))) a->slice_mismatches++;
+    if (!QP_IS_ERROR(s)) a->out = *o;
 }
 
 static void step(qp_app *a, uint32_t now)
 {
     const qp_hal_ops *h = a->hal;
     uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
-    qp_est_out o;
-    qp_status so = qp_est_step(a->cfg, &a->est, &a->in, now, &o);
-    if (!QP_IS_ERROR(so)) a->out = o;
+    /* written only without an error (the estimator's outputs stay untouched on one) */
+    qp_status so = qp_est_step(a->cfg, &a->est, &a->in, now, &a->out);
     uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
     a->last_step_cycles = c;
     if (c > a->worst_step_cycles) a->worst_step_cycles = c;
@@ -184,7 +192,7 @@ static void step(qp_app *a, uint32_t now)
         a->worst_step_evals = a->out.hover_evaluations;
         a->worst_step_index = a->steps;
     }
-    if (a->slice_state) step_sliced(a, now, so, &o);
+    if (a->slice_state) step_sliced(a, now, so);
     a->steps++;
     if (a->schedule) {
         qp_real sched = a->governor.safe_rpm;
@@ -300,13 +308,13 @@ void qp_app_poll(qp_app *a)
     while (h->telemetry_in && (n = h->telemetry_in(h->ctx, buf, sizeof buf)) > 0) {
         a->bytes_in += (uint32_t)n;
         for (size_t i = 0; i < n; i++) {
-            qp_mav_msg m;
-            if (!qp_mav_parse_byte(&a->parser, buf[i], &m)) continue;
-            if (!qp_mav_decode(&m, &a->mav)) continue;
-            if (a->sensor_clock && m.msgid == QP_MAV_SCALED_PRESSURE) a->sensor_ms = qp_mav_get_u32(m.payload);
+            qp_mav_msg *m = &a->rx_msg;
+            if (!qp_mav_parse_byte(&a->parser, buf[i], m)) continue;
+            if (!qp_mav_decode(m, &a->mav)) continue;
+            if (a->sensor_clock && m->msgid == QP_MAV_SCALED_PRESSURE) a->sensor_ms = qp_mav_get_u32(m->payload);
             uint32_t t = a->sensor_clock ? a->sensor_ms : h->now_ms(h->ctx);
-            apply_message(a, &m, t);
-            if (a->sensor_clock && m.msgid == QP_MAV_SCALED_PRESSURE) {
+            apply_message(a, m, t);
+            if (a->sensor_clock && m->msgid == QP_MAV_SCALED_PRESSURE) {
                 /* one estimator step per sensor row, telemetry every 10 steps */
                 step(a, t);
                 if (a->steps % 10u == 0u) telemetry(a, t);

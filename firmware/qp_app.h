@@ -81,6 +81,10 @@ typedef struct {
     qp_est_state *slice_state;
     uint32_t slice_evals, worst_slice_cycles, worst_slice_index, most_slices, slice_mismatches;
     uint32_t worst_phase_cycles[4]; /* the largest slice of each qp_est_phase it started in */
+    uint32_t worst_slice_work[3];   /* the largest slice's fresh and replayed evaluations, replayed solves */
+    uint32_t most_replayed_evals, most_replayed_solves; /* over all slices */
+    qp_est_out slice_out;           /* the sliced step's outputs (kept here, not on the stack) */
+    qp_mav_msg rx_msg;              /* the message being parsed (kept here, not on the stack) */
     uint64_t total_slice_cycles;
 } qp_app;
 

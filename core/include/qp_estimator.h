@@ -96,9 +96,11 @@ typedef struct {
     qp_est_inputs inputs;          /**< copied at the step's first slice */
     uint32_t now_ms;
     qp_real dt, rho, rpm, spd, climb, praw, pmeas, ceff;
-    bool v_ok, i_ok, hover_done, hover_started, sliced;
+    bool v_ok, i_ok, hover_done, hover_started;
     uint32_t rejected_before;
     qp_real corr_w[QP_MAP_NV];     /**< the corrected map slice */
+    qp_hover_op hover_op;          /**< the hover branch's operating state (kept off the stack) */
+    qp_power hover_power;
     unsigned kbest;
     int krange;
     qp_est_out out;                /**< the outputs as the stages fill them */

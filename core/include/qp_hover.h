@@ -83,6 +83,7 @@ typedef struct {
 typedef struct {
     uint32_t left;      /**< fresh annulus evaluations this call may still do (when limited) */
     bool limited;
+    uint32_t replayed_evals, replayed_solves; /**< this call's replays (its work besides the fresh ones) */
     /* the annulus in progress: its evaluations so far (point, residual, status) */
     uint8_t ann_n, ann_k;
     qp_real ann_phi[QP_HOVER_MAX_ANNULUS_EVALS + 1], ann_g[QP_HOVER_MAX_ANNULUS_EVALS + 1];

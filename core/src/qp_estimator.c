@@ -228,16 +228,16 @@ static bool hover_branch(const qp_est_config *cfg, const step_ctx *c)
 static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, qp_hover_resume *rs)
 {
     qp_est_out *o = &c->out;
-    qp_hover_op op;
-    if (hover_op(c->rho, c->rpm, c->climb, &op) != QP_OK) return true;
-    qp_power pw;
-    qp_diag dg = {0}; /* read on an error (the rotor named) */
+    qp_hover_op *op = &c->hover_op;
+    qp_power *pw = &c->hover_power;
     if (!c->hover_started) {
+        if (hover_op(c->rho, c->rpm, c->climb, op) != QP_OK) return true;
         set_budget(cfg, st);
         c->hover_started = true;
     }
-    qp_status hs = qp_vehicle_power_hover_resume(cfg->vehicle, cfg->main_rotor, cfg->tail_rotor, &op, cfg->mass_kg,
-                                                 &st->main_ws, &st->tail_ws, &pw, &dg, rs);
+    qp_diag dg = {0}; /* read on an error (the rotor named) */
+    qp_status hs = qp_vehicle_power_hover_resume(cfg->vehicle, cfg->main_rotor, cfg->tail_rotor, op, cfg->mass_kg,
+                                                 &st->main_ws, &st->tail_ws, pw, &dg, rs);
     if (hs == HV_YIELD) return false;
     bool hit = st->main_ws.budget_hit || st->tail_ws.budget_hit;
     o->hover_evaluations = st->main_ws.evaluations + st->tail_ws.evaluations;
@@ -248,7 +248,7 @@ static bool step_hover(const qp_est_config *cfg, qp_est_state *st, step_ctx *c, 
             c->hover_done = true;
         }
     } else if (!QP_IS_ERROR(hs)) {
-        c->praw = pw.electrical_w;
+        c->praw = pw->electrical_w;
         c->hover_done = true;
         st->last_hover_w = c->praw;
         st->have_hover_w = true;
@@ -510,11 +510,10 @@ qp_status qp_est_step_slice(const qp_est_config *config, qp_est_state *state, co
         if (limited) return QP_OK;
     }
     if (c->phase == QP_EST_PHASE_HOVER) {
-        /* the record is kept only once a slice may stop part-way (then until the step ends) */
-        c->sliced = c->sliced || limited;
-        c->resume.limited = limited;
+        c->resume.limited = limited; /* records are kept only while a slice may stop part-way */
         c->resume.left = max_evals;
-        if (!step_hover(config, st, c, c->sliced ? &c->resume : NULL)) return QP_OK;
+        c->resume.replayed_evals = c->resume.replayed_solves = 0;
+        if (!step_hover(config, st, c, &c->resume)) return QP_OK;
         c->phase = QP_EST_PHASE_FINISH;
         if (limited) return QP_OK;
     }
@@ -533,9 +532,9 @@ qp_status qp_est_step(const qp_est_config *config, qp_est_state *state, const qp
     bool done = false;
     qp_status s;
     if (state->work.phase != QP_EST_PHASE_IDLE) {
-        /* a sliced step left part-way is finished first (its own inputs), never dropped */
-        qp_est_out pending;
-        s = qp_est_step_slice(config, state, inputs, now_ms, 0, &pending, &done);
+        /* a sliced step left part-way is finished first (its own inputs), never dropped; its
+         * outputs are overwritten by this step's (no error can come between: same checks) */
+        s = qp_est_step_slice(config, state, inputs, now_ms, 0, out, &done);
         if (QP_IS_ERROR(s)) return s;
     }
     s = qp_est_step_slice(config, state, inputs, now_ms, 0, out, &done);

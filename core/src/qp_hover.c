@@ -34,6 +34,7 @@ static qp_status annulus_eval(void *ctx, qp_real phi, qp_real *g)
     if (rs == NULL) return annulus_residual(a, phi, g);
     if (rs->ann_k < rs->ann_n) {
         unsigned k = rs->ann_k++;
+        rs->replayed_evals++;
         if (memcmp(&rs->ann_phi[k], &phi, sizeof phi) != 0) return QP_ERR_NO_SOLUTION; /* another path: never expected */
         a->phi_last = phi;
         a->st_last = rs->ann_st[k];
@@ -53,6 +54,10 @@ static qp_status annulus_eval(void *ctx, qp_real phi, qp_real *g)
     return st;
 }
 
+/* The evaluation the solvers call: the residual itself unless a slice may stop or replay. */
+#define ANNULUS_EVAL(a, phi, g) ((a)->rs ? annulus_eval((a), (phi), (g)) : annulus_residual((a), (phi), (g)))
+#define ANNULUS_FN(a) ((a)->rs ? annulus_eval : annulus_residual)
+
 /* Leave the annulus state at phi (re-evaluating only if the last evaluation was elsewhere: one
  * more evaluation, counted in *n). */
 static qp_status annulus_at(annulus *a, qp_real phi, unsigned *n)
@@ -60,7 +65,7 @@ static qp_status annulus_at(annulus *a, qp_real phi, unsigned *n)
     if (a->phi_last == phi) return a->st_last;
     qp_real g;
     (*n)++;
-    return annulus_eval(a, phi, &g);
+    return ANNULUS_EVAL(a, phi, &g);
 }
 
 static qp_real prandtl(qp_real k, qp_real phi_abs)
@@ -146,7 +151,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         /* Warm start: Newton steps with the slope remembered from the last solution, then
          * Brent as soon as the root is bracketed. Usually two or three evaluations. */
         qp_real x0 = phi_prev, g0;
-        s = annulus_eval(a, x0, &g0);
+        s = ANNULUS_EVAL(a, x0, &g0);
         n++;
         if (QP_IS_ERROR(s)) return s;
         qp_real sl = (*slope < QP_C(0.0) && qp_finite(*slope)) ? *slope : QP_C(-0.1);
@@ -158,7 +163,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
             }
             qp_real x1 = qp_clamp(x0 - g0 / sl, lo, hi_max), g1;
             if (x1 == x0) break;
-            s = annulus_eval(a, x1, &g1);
+            s = ANNULUS_EVAL(a, x1, &g1);
             n++;
             if (QP_IS_ERROR(s)) return s;
             if (g1 != g0) {
@@ -169,7 +174,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
                 qp_real r;
                 qp_real xa = g0 > QP_C(0.0) ? x0 : x1, fa = g0 > QP_C(0.0) ? g0 : g1;
                 qp_real xb = g0 > QP_C(0.0) ? x1 : x0, fb = g0 > QP_C(0.0) ? g1 : g0;
-                s = qp_root_brent(annulus_eval, a, xa, fa, xb, fb, PHI_TOL, G_TOL,
+                s = qp_root_brent(ANNULUS_FN(a), a, xa, fa, xb, fb, PHI_TOL, G_TOL,
                                   QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
                 n += nb;
                 if (QP_IS_ERROR(s)) return s;
@@ -190,7 +195,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         }
         /* previous phi too far off: fall back to the full bracket */
     }
-    s = annulus_eval(a, lo, &glo);
+    s = ANNULUS_EVAL(a, lo, &glo);
     n++;
     if (QP_IS_ERROR(s)) return s;
     if (glo <= QP_C(0.0)) {
@@ -199,12 +204,12 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         *evals = n;
         return s | QP_WARN_NO_LIFT;
     }
-    s = annulus_eval(a, hi, &ghi);
+    s = ANNULUS_EVAL(a, hi, &ghi);
     n++;
     if (QP_IS_ERROR(s)) return s;
     if (ghi > QP_C(0.0) && hi < hi_max) {
         hi = hi_max;
-        s = annulus_eval(a, hi, &ghi);
+        s = ANNULUS_EVAL(a, hi, &ghi);
         n++;
         if (QP_IS_ERROR(s)) return s;
     }
@@ -214,7 +219,7 @@ static qp_status solve_annulus(annulus *a, qp_real phi_prev, qp_real *slope, boo
         return annulus_at(a, hi, evals) | QP_WARN_NOT_CONVERGED;
     }
     qp_real r;
-    s = qp_root_brent(annulus_eval, a, lo, glo, hi, ghi, PHI_TOL, G_TOL,
+    s = qp_root_brent(ANNULUS_FN(a), a, lo, glo, hi, ghi, PHI_TOL, G_TOL,
                       QP_HOVER_MAX_ANNULUS_EVALS - n, &r, &nb);
     n += nb;
     if (QP_IS_ERROR(s)) return s;
@@ -353,7 +358,8 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
     for (unsigned i = m.i0; i < rotor->n; i++) {
         if (max_evals > 0 && m.evals + QP_HOVER_MAX_ANNULUS_EVALS + 1u > max_evals) return HV_OUT_OF_BUDGET;
         annulus a;
-        a.rs = rs;
+        /* the record only where a slice may stop, or replays this annulus's start */
+        a.rs = rs && (rs->limited || rs->ann_n > 0) ? rs : NULL;
         a.r = rotor->r[i];
         a.sigma = rotor->sigma[i];
         a.theta = collective + rotor->twist_rad[i];
@@ -441,28 +447,30 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
         }
     }
     qp_real area = QP_PI * rotor->radius_m * rotor->radius_m;
-    qp_hover_result o;
-    o.ct = m.ct;
-    o.cp = m.cp;
-    o.cpi = m.cpi;
-    o.cpo = m.cpo;
-    o.thrust_n = m.ct * rho * area * vt * vt;
-    o.power_w = m.cp * rho * area * vt * vt * vt;
-    o.torque_nm = o.power_w / omega;
-    o.fm = (m.ct > QP_C(0.0) && m.cp > QP_C(0.0)) ? m.ct * qp_sqrt(m.ct) / (qp_sqrt(QP_C(2.0)) * m.cp) : QP_C(0.0);
-    o.collective_rad = collective;
-    o.sigma_e = rotor->sigma_e;
-    o.tip_mach = vt / op->air.speed_of_sound_m_s;
-    o.root_pitching_moment_nm = m.mroot;
-    o.power_loading_n_w = o.power_w > QP_C(0.0) ? o.thrust_n / o.power_w : QP_C(0.0);
-    o.climb_ratio = lc;
-    o.trim_iterations = 1;
-    o.evaluations = m.evals;
-    if (!qp_finite(o.ct) || !qp_finite(o.cp) || !qp_finite(o.cpi) || !qp_finite(o.cpo) ||
-        !qp_finite(o.root_pitching_moment_nm) || !qp_finite(o.fm))
+    qp_real fm = (m.ct > QP_C(0.0) && m.cp > QP_C(0.0)) ? m.ct * qp_sqrt(m.ct) / (qp_sqrt(QP_C(2.0)) * m.cp) : QP_C(0.0);
+    if (!qp_finite(m.ct) || !qp_finite(m.cp) || !qp_finite(m.cpi) || !qp_finite(m.cpo) || !qp_finite(m.mroot) ||
+        !qp_finite(fm))
         return QP_ERR_NO_SOLUTION;
-    if (op->climb_speed_m_s < QP_C(0.0) && o.thrust_n > QP_C(0.0)) {
-        qp_real vh = qp_sqrt(o.thrust_n / (QP_C(2.0) * rho * area));
+    /* checked: written in place (no copy of the result on the stack) */
+    qp_hover_result *o = out;
+    o->ct = m.ct;
+    o->cp = m.cp;
+    o->cpi = m.cpi;
+    o->cpo = m.cpo;
+    o->thrust_n = m.ct * rho * area * vt * vt;
+    o->power_w = m.cp * rho * area * vt * vt * vt;
+    o->torque_nm = o->power_w / omega;
+    o->fm = fm;
+    o->collective_rad = collective;
+    o->sigma_e = rotor->sigma_e;
+    o->tip_mach = vt / op->air.speed_of_sound_m_s;
+    o->root_pitching_moment_nm = m.mroot;
+    o->power_loading_n_w = o->power_w > QP_C(0.0) ? o->thrust_n / o->power_w : QP_C(0.0);
+    o->climb_ratio = lc;
+    o->trim_iterations = 1;
+    o->evaluations = m.evals;
+    if (op->climb_speed_m_s < QP_C(0.0) && o->thrust_n > QP_C(0.0)) {
+        qp_real vh = qp_sqrt(o->thrust_n / (QP_C(2.0) * rho * area));
         if (op->climb_speed_m_s > QP_C(-2.0) * vh) m.st |= QP_WARN_VORTEX_RING;
     }
     ws->n = rotor->n;
@@ -470,7 +478,6 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
     ws->climb_ratio = lc;
     ws->warm = true;
     ws->evaluations = m.evals;
-    *out = o;
     return m.st;
 }
 

@@ -42,7 +42,7 @@ qp_status hv_solve(const qp_rotor *rotor, const qp_hover_op *op, qp_real collect
  * state to resume from is in *rs, *ws's per-station data of the annulus in progress untouched. */
 #define HV_YIELD (-101)
 
-/* qp_hover_trim, resumable when rs is not NULL (HV_YIELD: call again with the same arguments). */
+/* qp_hover_trim, resumable (rs not NULL; HV_YIELD: call again with the same arguments). */
 qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
                   qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs);
 

@@ -8,7 +8,7 @@ typedef struct {
     const qp_hover_op *op;
     qp_hover_ws *ws;
     qp_real ct_target, ftol;
-    qp_hover_result res;
+    qp_hover_result *res; /* the last completed solve (sliced: in the record, off the stack) */
     qp_real last_x;
     qp_status last_st;
     unsigned solves, done; /* rotor solves started, completed */
@@ -36,10 +36,10 @@ static bool trim_replay(trim_ctx *t, qp_real theta, qp_real *f, qp_status *s, ui
     qp_hover_resume *rs = t->rs;
     if (rs == NULL || rs->trim_k >= rs->trim_n) return false;
     unsigned k = rs->trim_k++;
+    rs->replayed_solves++;
     *used = rs->trim_used[k];
     *s = rs->trim_st[k];
     *f = rs->trim_f[k];
-    if (k + 1u == rs->trim_n) t->res = rs->trim_res; /* read when the budget stops the next one */
     if (memcmp(&rs->trim_x[k], &theta, sizeof theta) != 0) *s = QP_ERR_NO_SOLUTION; /* another path: never expected */
     return true;
 }
@@ -55,7 +55,6 @@ static void trim_record(trim_ctx *t, qp_real theta, qp_real f, qp_status s, uint
         rs->trim_st[rs->trim_n] = s;
         rs->trim_used[rs->trim_n] = used;
         rs->trim_n++;
-        if (!QP_IS_ERROR(s)) rs->trim_res = t->res;
     }
     rs->trim_k = rs->trim_n;
 }
@@ -69,11 +68,11 @@ static qp_status trim_fn(void *ctx, qp_real theta, qp_real *f)
     if (trim_replay(t, theta, &fr, &s, &used)) {
         t->evals += used;
     } else {
-        s = hv_solve(t->rotor, t->op, theta, t->ws, &t->res, NULL, trim_left(t), &used, t->rs);
+        s = hv_solve(t->rotor, t->op, theta, t->ws, t->res, NULL, trim_left(t), &used, t->rs);
         if (s == HV_YIELD) return s;
         t->evals += used;
         if (s == HV_OUT_OF_BUDGET) return s;
-        if (!QP_IS_ERROR(s)) fr = t->res.ct - t->ct_target;
+        if (!QP_IS_ERROR(s)) fr = t->res->ct - t->ct_target;
         trim_record(t, theta, fr, s, used);
     }
     if (s == HV_OUT_OF_BUDGET) return s;
@@ -283,7 +282,7 @@ static qp_status trim_run(trim_ctx *t, qp_real vt, qp_hover_result *out, qp_hove
     uint32_t evals = t->evals;
     if (t->solves > 0 && t->last_x == x && stations == NULL) {
         /* the last solve was at the answer: its state is already in ws */
-        *out = t->res;
+        *out = *t->res;
         s = t->last_st;
     } else {
         uint32_t used;
@@ -306,15 +305,28 @@ static qp_status trim_run(trim_ctx *t, qp_real vt, qp_hover_result *out, qp_hove
     return s | warn;
 }
 
+static qp_status trim_entry(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                            qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs,
+                            qp_hover_result *last);
+
 qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n,
                         qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stations,
                         qp_diag *diag)
 {
-    return hv_trim(rotor, op, thrust_n, ws, out, stations, diag, NULL);
+    qp_hover_result last; /* the trim's last completed solve */
+    return trim_entry(rotor, op, thrust_n, ws, out, stations, diag, NULL, &last);
 }
 
 qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
                   qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs)
+{
+    /* the record holds the last completed solve: a resumed slice reads it, and it is off the stack */
+    return trim_entry(rotor, op, thrust_n, ws, out, stations, diag, rs, &rs->trim_res);
+}
+
+static qp_status trim_entry(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                            qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs,
+                            qp_hover_result *last)
 {
     qp_status s = hv_check_common(rotor, op, ws, out, diag);
     if (s != QP_OK) return s;
@@ -335,6 +347,7 @@ qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n
     t.ftol = CT_RTOL * t.ct_target;
     t.budget = ws->eval_budget;
     t.rs = rs;
+    t.res = last;
     if (rs) rs->trim_k = 0; /* replay this trim's completed solves from the first */
     ws->budget_hit = false;
     s = trim_run(&t, vt, out, stations);
@@ -346,7 +359,7 @@ qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n
      * of a solve stopped part-way hold that solve's phi, a starting point as good) */
     ws->budget_hit = true;
     if (t.done == 0) return QP_ERR_NO_SOLUTION;
-    *out = t.res;
+    *out = *t.res;
     out->trim_iterations = (uint16_t)t.solves;
     out->evaluations = t.evals;
     return (t.last_st & ~QP_WARN_NOT_CONVERGED) | QP_WARN_NOT_CONVERGED;

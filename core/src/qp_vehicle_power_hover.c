@@ -45,7 +45,7 @@ static qp_status tail_hover(const qp_vehicle_def *v, const qp_rotor *tr, const q
     top.rotor_speed_rpm = op->rotor_speed_rpm * v->tail_gear_ratio;
     top.climb_speed_m_s = QP_C(0.0);
     qp_hover_result th;
-    qp_status ts = hv_trim(tr, &top, thrust_n, tws, &th, NULL, d, rs);
+    qp_status ts = rs ? hv_trim(tr, &top, thrust_n, tws, &th, NULL, d, rs) : qp_hover_trim(tr, &top, thrust_n, tws, &th, NULL, d);
     if (ts == HV_YIELD) return ts;
     if (QP_IS_ERROR(ts)) return qp_vehicle_tail_error(ts, d);
     *power_w = th.power_w;
@@ -92,7 +92,9 @@ qp_status qp_vehicle_power_hover_resume(const qp_vehicle_def *v, const qp_rotor 
         h = rs->main_res;
         st = rs->main_st;
     } else {
-        st = hv_trim(main_rotor, op, mass_kg * QP_G0 * v->download_factor, main_ws, &h, NULL, d, rs);
+        qp_real thrust_n = mass_kg * QP_G0 * v->download_factor;
+        st = rs ? hv_trim(main_rotor, op, thrust_n, main_ws, &h, NULL, d, rs)
+                : qp_hover_trim(main_rotor, op, thrust_n, main_ws, &h, NULL, d);
         if (st == HV_YIELD) return st;
         if (rs && !QP_IS_ERROR(st)) {
             rs->main_done = true;
