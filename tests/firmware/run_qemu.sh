@@ -121,6 +121,12 @@ echo "  issue 16: largest slice $swi instructions at $sn evaluations per slice (
 for k in begin hover finish outputs; do
   printf '  largest %s slice %s instructions\n' $k "$(awk -v c="$(val worst_slice_${k}_cycles "$out/clean.report")" 'BEGIN { printf "%.0f", c / 0.168 }')"
 done
+echo "  issue 16: the largest slice did $(val worst_slice_fresh_evals "$out/clean.report") fresh evaluations, replayed $(val worst_slice_replayed_evals "$out/clean.report") evaluations and $(val worst_slice_replayed_solves "$out/clean.report") rotor solves; over all slices at most $(val most_replayed_evals "$out/clean.report") and $(val most_replayed_solves "$out/clean.report") replayed"
+# one slice by construction: N fresh evaluations, at most 64 replayed evaluations (an annulus does
+# at most 65) and 18 replayed rotor solves (K + 65 / n with K = 12, n = 10), each priced at the
+# largest slice's cost per fresh evaluation (docs/profile.md)
+awk -v w="$swi" -v n="$sn" 'BEGIN { e = w / n; b = (n + 64 + 18) * e;
+  printf "  issue 16: one slice by construction at most %d fresh + 64 replayed evaluations + 18 replayed solves = %.0f instructions at %.0f per item: %.1f x the largest slice (target <= 2 x)\n", n, b, e, b / w }'
 mm=$(val slice_mismatches "$out/clean.report")
 [ "${mm:-1}" -eq 0 ] && ok "sliced steps identical to the unsliced ones, field by field ($steps steps)" || bad "sliced steps differ from the unsliced: $mm"
 [ "$swi" -le 25000 ] && ok "largest slice within 25,000 instructions ($swi)" || echo "  NOTE: largest slice $swi instructions, over the 25,000 target"
