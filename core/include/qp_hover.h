@@ -104,6 +104,8 @@ typedef struct {
     bool main_done;
     qp_status main_st;
     qp_hover_result main_res;
+    qp_hover_result tail_res;   /* the tail rotor's trim result, and its operating state */
+    qp_hover_op tail_op;
 } qp_hover_resume;
 
 /** Start a workspace cold. @return QP_OK or QP_ERR_NULL. */

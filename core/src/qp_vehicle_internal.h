@@ -26,9 +26,10 @@ qp_status qp_vehicle_power_hover_valid(const qp_vehicle_def *v, const qp_rotor *
                                        const qp_rotor *tail_rotor, const qp_hover_op *op,
                                        qp_real mass_kg, qp_hover_ws *main_ws, qp_hover_ws *tail_ws,
                                        qp_power *out, qp_diag *d);
-/* The same, resumable when rs is not NULL: HV_YIELD (qp_hover_internal.h) when the slice's
+/* The same, resumable (rs not NULL, else QP_ERR_NULL): HV_YIELD (qp_hover_internal.h) when the slice's
  * evaluations are spent; call again with the same arguments (rs->main_done holds the main
- * rotor's finished trim). */
+ * rotor's finished trim). With rs, *out is also the working result: written part-way, valid
+ * only when the status is not an error and not HV_YIELD. */
 qp_status qp_vehicle_power_hover_resume(const qp_vehicle_def *v, const qp_rotor *main_rotor,
                                         const qp_rotor *tail_rotor, const qp_hover_op *op, qp_real mass_kg,
                                         qp_hover_ws *main_ws, qp_hover_ws *tail_ws, qp_power *out, qp_diag *d,

@@ -122,11 +122,15 @@ for k in begin hover finish outputs; do
   printf '  largest %s slice %s instructions\n' $k "$(awk -v c="$(val worst_slice_${k}_cycles "$out/clean.report")" 'BEGIN { printf "%.0f", c / 0.168 }')"
 done
 echo "  issue 16: the largest slice did $(val worst_slice_fresh_evals "$out/clean.report") fresh evaluations, replayed $(val worst_slice_replayed_evals "$out/clean.report") evaluations and $(val worst_slice_replayed_solves "$out/clean.report") rotor solves; over all slices at most $(val most_replayed_evals "$out/clean.report") and $(val most_replayed_solves "$out/clean.report") replayed"
-# one slice by construction: N fresh evaluations, at most 64 replayed evaluations (an annulus does
-# at most 65) and 18 replayed rotor solves (K + 65 / n with K = 12, n = 10), each priced at the
-# largest slice's cost per fresh evaluation (docs/profile.md)
-awk -v w="$swi" -v n="$sn" 'BEGIN { e = w / n; b = (n + 64 + 18) * e;
-  printf "  issue 16: one slice by construction at most %d fresh + 64 replayed evaluations + 18 replayed solves = %.0f instructions at %.0f per item: %.1f x the largest slice (target <= 2 x)\n", n, b, e, b / w }'
+# One hover slice by construction (docs/profile.md): N fresh evaluations; at most 64 replayed
+# evaluations (an annulus does at most 65), of which at most 8 outside Brent's iteration (the warm
+# start's 4, the bracket's 3, the final state); at most 18 replayed rotor solves (K + 65 / n, K = 12,
+# n = 10); one re-entry. Priced: a fresh evaluation, a non-Brent replay, a replayed solve and the
+# re-entry at the largest slice's cost per fresh evaluation; a replayed Brent iteration at most
+# one pass through qp_root_brent and annulus_eval (their code size / 2: Thumb instructions).
+rb=$(arm-none-eabi-nm -S "$elf" | awk '$4 == "qp_root_brent" || $4 == "annulus_eval" { print $2 }' | while read -r h; do printf "%d\n" "0x$h"; done | awk '{ s += $1 } END { print int(s / 2) }')
+awk -v w="$swi" -v n="$sn" -v rb="$rb" 'BEGIN { e = w / n; b = (n + 8 + 18 + 1) * e + 56 * rb;
+  printf "  issue 16: one slice of %d by construction at most %.0f instructions (%d fresh, 8 + 18 + 1 other items at %.0f, 56 Brent replays at %d): %.1f x the largest slice (target <= 2 x)\n", n, b, n, e, rb, b / w }'
 mm=$(val slice_mismatches "$out/clean.report")
 [ "${mm:-1}" -eq 0 ] && ok "sliced steps identical to the unsliced ones, field by field ($steps steps)" || bad "sliced steps differ from the unsliced: $mm"
 [ "$swi" -le 25000 ] && ok "largest slice within 25,000 instructions ($swi)" || echo "  NOTE: largest slice $swi instructions, over the 25,000 target"
