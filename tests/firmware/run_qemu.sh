@@ -113,6 +113,7 @@ bound=$(( 12 * nst + 130 ))
 echo "  issue 16: worst step $wi instructions (target <= 100,000); mean $mi (target <= 60,000)"
 echo "  issue 16: worst step $we annulus evaluations; by construction at most $bound (12 per station + 2 x 65; target <= 2 x measured worst = $((2 * we)))"
 echo "  issue 16: stack used $used B (target <= 2048)"
+[ "$used" -le 2048 ] && ok "stack within issue 16's 2 KB (painted, $used B)" || bad "stack $used B over issue 16's 2,048 B"
 # the sliced step: every step run again in slices of slice_evals evaluations (its outputs published)
 sn=$(val slice_evals "$out/clean.report"); sw=$(val worst_slice_cycles "$out/clean.report")
 swi=$(awk -v c="$sw" 'BEGIN { printf "%.0f", c / 0.168 }')
