@@ -172,7 +172,8 @@ QP_MUST_CHECK qp_status qp_est_step(const qp_est_config *config, qp_est_state *s
  * costs no airfoil lookups); the next slice does the measurement, correction, energy, map slice
  * and the endurance now, the last the endurance and range at the best speeds (no annulus
  * evaluation in either). max_evals 0: no limit (the whole step in one call).
- * All resumable state lives in state->work; nothing static.
+ * All resumable state lives in state->work; nothing static. The configuration must stay the same
+ * over the slices of a step (qp_est_init validated it once).
  * @param done set true when the step finished (then *out and the status are the step's), false
  *        when it needs another call (then QP_OK and *out untouched).
  * @return as qp_est_step; QP_ERR_NULL also for done == NULL.
