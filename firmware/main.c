@@ -12,6 +12,14 @@
 
 static qp_responder_700 vehicle;
 static qp_app app;
+#ifdef QP_FW_TEST
+/* The test image runs every step also in slices of this many annulus evaluations (published,
+ * compared with the unsliced step): the largest slice is one of issue 16's figures. */
+#ifndef QP_FW_SLICE_EVALS
+#define QP_FW_SLICE_EVALS 16u
+#endif
+static qp_est_state slice_state;
+#endif
 
 #ifdef QP_FW_TEST
 static void put_u(char *b, uint32_t v)
@@ -52,6 +60,7 @@ int main(void)
     }
 #ifdef QP_FW_TEST
     app.sensor_clock = true;
+    if (qp_app_slice_init(&app, &slice_state, QP_FW_SLICE_EVALS) != QP_OK) qp_board_semihost_exit(3);
     {
         /* the test stream's conventions (qoptr mavlink-stream, as qoptr fw-replay reads it): the
          * simulated air data carry outside air in SCALED_PRESSURE and a measured airspeed */
@@ -66,13 +75,13 @@ int main(void)
     qp_diag d;
     {
         /* one trimmed hover solve of the main rotor, cold and then warm (82.42 N, 1500 rpm) */
-        qp_hover_op hop;
+        static qp_hover_op hop; /* static: main's frame lies under every other on the stack */
         memset(&hop, 0, sizeof hop);
         hop.rotor_speed_rpm = 1500.0f;
         hop.tip_loss = hop.root_loss = true;
         if (qp_atmosphere_isa(250.0f, 15.0f, &hop.air, &d) != QP_OK) qp_board_semihost_exit(5);
         static qp_hover_ws ws;
-        qp_hover_result r;
+        static qp_hover_result r;
         if (qp_hover_ws_reset(&ws) != QP_OK) qp_board_semihost_exit(5);
         uint32_t c0 = h->cycles(h->ctx);
         qp_status s1 = qp_hover_trim(&vehicle.main_rotor, &hop, 82.42f, &ws, &r, NULL, &d);
@@ -86,7 +95,7 @@ int main(void)
     }
     {
         /* a HEARTBEAT tells the test harness the UART is up before it starts sending */
-        uint8_t f[QP_MAV_MAX_FRAME];
+        static uint8_t f[QP_MAV_MAX_FRAME];
         size_t n = qp_mav_heartbeat(f, 0, 1, 191);
         h->telemetry_out(h->ctx, f, n);
     }
@@ -103,9 +112,10 @@ int main(void)
             }
         }
         uint32_t b0 = app.bytes_in, c0 = h->cycles(h->ctx);
-        uint64_t s0 = app.total_step_cycles;
+        uint64_t s0 = app.total_step_cycles + app.total_slice_cycles;
         qp_app_poll(&app);
-        if (app.bytes_in != b0) io_cycles += (uint64_t)(h->cycles(h->ctx) - c0) - (app.total_step_cycles - s0);
+        if (app.bytes_in != b0)
+            io_cycles += (uint64_t)(h->cycles(h->ctx) - c0) - (app.total_step_cycles + app.total_slice_cycles - s0);
         uint32_t now = h->now_ms(h->ctx);
         if (app.bytes_in != last_bytes) {
             if (last_bytes == 0) {
@@ -134,6 +144,21 @@ int main(void)
     report("main_stations", vehicle.main_rotor.n);
     report("tail_stations", vehicle.tail_rotor.n);
     report("mean_step_cycles", app.steps ? (uint32_t)(app.total_step_cycles / app.steps) : 0);
+    report("slice_evals", app.slice_evals);
+    report("worst_slice_cycles", app.worst_slice_cycles);
+    report("worst_slice_step", app.worst_slice_index);
+    report("worst_slice_fresh_evals", app.worst_slice_work[0]);
+    report("worst_slice_replayed_evals", app.worst_slice_work[1]);
+    report("worst_slice_replayed_solves", app.worst_slice_work[2]);
+    report("most_replayed_evals", app.most_replayed_evals);
+    report("most_replayed_solves", app.most_replayed_solves);
+    report("worst_slice_begin_cycles", app.worst_phase_cycles[QP_EST_PHASE_IDLE]);
+    report("worst_slice_hover_cycles", app.worst_phase_cycles[QP_EST_PHASE_HOVER]);
+    report("worst_slice_finish_cycles", app.worst_phase_cycles[QP_EST_PHASE_FINISH]);
+    report("worst_slice_outputs_cycles", app.worst_phase_cycles[QP_EST_PHASE_OUTPUTS]);
+    report("most_slices", app.most_slices);
+    report("slice_mismatches", app.slice_mismatches);
+    report("mean_sliced_step_cycles", app.steps ? (uint32_t)(app.total_slice_cycles / app.steps) : 0);
     report("frames_ok", app.parser.stats.ok);
     report("frames_bad_crc", app.parser.stats.bad_crc);
     report("frames_unknown", app.parser.stats.unknown_id);

@@ -114,12 +114,75 @@ uint32_t qp_app_flags(const qp_app *a, uint32_t now)
     return flags;
 }
 
+qp_status qp_app_slice_init(qp_app *app, qp_est_state *slice_state, uint32_t max_evals)
+{
+    if (app == NULL || slice_state == NULL) return QP_ERR_NULL;
+    if (max_evals == 0) return QP_ERR_CONFIG;
+    qp_diag d = {0};
+    qp_status s = qp_est_init(app->cfg, slice_state, &d);
+    if (s != QP_OK) return s;
+    app->slice_state = slice_state;
+    app->slice_evals = max_evals;
+    return QP_OK;
+}
+
+/* Two outputs field by field, reals by their bits. */
+static bool same_out(const qp_est_out *x, const qp_est_out *y)
+{
+#define QP_APP_REALS(o)                                                                                    \
+    {&o->density_kg_m3, &o->density_altitude_m, &o->speed_used_m_s, &o->rpm_used, &o->power_pred_raw_w,   \
+     &o->power_pred_corr_w, &o->power_meas_w, &o->correction, &o->correction_hover, &o->correction_forward, \
+     &o->soc, &o->soc_sigma, &o->energy_j, &o->endurance_now_s, &o->endurance_raw_s, &o->endurance_best_s,  \
+     &o->best_endurance_speed_m_s, &o->best_range_speed_m_s, &o->range_m}
+    const qp_real *rx[] = QP_APP_REALS(x), *ry[] = QP_APP_REALS(y);
+#undef QP_APP_REALS
+    for (size_t i = 0; i < sizeof rx / sizeof rx[0]; i++)
+        if (memcmp(rx[i], ry[i], sizeof(qp_real)) != 0) return false;
+    return x->flags == y->flags && x->rejected_samples == y->rejected_samples && x->outliers == y->outliers &&
+           x->regime == y->regime && x->hover_model == y->hover_model && x->hover_evaluations == y->hover_evaluations;
+}
+
+/* The step again in slices on the second state, each slice timed. */
+static void step_sliced(qp_app *a, uint32_t now, qp_status s_ref)
+{
+    const qp_hal_ops *h = a->hal;
+    bool done = false;
+    uint32_t n = 0;
+    qp_status s = QP_OK;
+    qp_est_out *o = &a->slice_out;
+    while (!done && !QP_IS_ERROR(s)) {
+        unsigned ph = (unsigned)a->slice_state->work.phase & 3u;
+        uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
+        s = qp_est_step_slice(a->cfg, a->slice_state, &a->in, now, a->slice_evals, o, &done);
+        uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
+        a->total_slice_cycles += c;
+        if (c > a->worst_phase_cycles[ph]) a->worst_phase_cycles[ph] = c;
+        const qp_hover_resume *rs = &a->slice_state->work.resume;
+        bool hover = ph == QP_EST_PHASE_HOVER;
+        uint32_t fresh = hover ? a->slice_evals - rs->left : 0, re = hover ? rs->replayed_evals : 0,
+                 rsol = hover ? rs->replayed_solves : 0;
+        if (re > a->most_replayed_evals) a->most_replayed_evals = re;
+        if (rsol > a->most_replayed_solves) a->most_replayed_solves = rsol;
+        if (c > a->worst_slice_cycles) {
+            a->worst_slice_cycles = c;
+            a->worst_slice_index = a->steps;
+            a->worst_slice_work[0] = fresh;
+            a->worst_slice_work[1] = re;
+            a->worst_slice_work[2] = rsol;
+        }
+        n++;
+    }
+    if (n > a->most_slices) a->most_slices = n;
+    if (s != s_ref || (!QP_IS_ERROR(s) && !same_out(o, &a->out))) a->slice_mismatches++;
+    if (!QP_IS_ERROR(s)) a->out = *o;
+}
+
 static void step(qp_app *a, uint32_t now)
 {
     const qp_hal_ops *h = a->hal;
     uint32_t c0 = h->cycles ? h->cycles(h->ctx) : 0;
-    qp_est_out o;
-    if (!QP_IS_ERROR(qp_est_step(a->cfg, &a->est, &a->in, now, &o))) a->out = o;
+    /* written only without an error (the estimator's outputs stay untouched on one) */
+    qp_status so = qp_est_step(a->cfg, &a->est, &a->in, now, &a->out);
     uint32_t c = h->cycles ? h->cycles(h->ctx) - c0 : 0;
     a->last_step_cycles = c;
     if (c > a->worst_step_cycles) a->worst_step_cycles = c;
@@ -129,6 +192,7 @@ static void step(qp_app *a, uint32_t now)
         a->worst_step_evals = a->out.hover_evaluations;
         a->worst_step_index = a->steps;
     }
+    if (a->slice_state) step_sliced(a, now, so);
     a->steps++;
     if (a->schedule) {
         qp_real sched = a->governor.safe_rpm;
@@ -244,13 +308,13 @@ void qp_app_poll(qp_app *a)
     while (h->telemetry_in && (n = h->telemetry_in(h->ctx, buf, sizeof buf)) > 0) {
         a->bytes_in += (uint32_t)n;
         for (size_t i = 0; i < n; i++) {
-            qp_mav_msg m;
-            if (!qp_mav_parse_byte(&a->parser, buf[i], &m)) continue;
-            if (!qp_mav_decode(&m, &a->mav)) continue;
-            if (a->sensor_clock && m.msgid == QP_MAV_SCALED_PRESSURE) a->sensor_ms = qp_mav_get_u32(m.payload);
+            qp_mav_msg *m = &a->rx_msg;
+            if (!qp_mav_parse_byte(&a->parser, buf[i], m)) continue;
+            if (!qp_mav_decode(m, &a->mav)) continue;
+            if (a->sensor_clock && m->msgid == QP_MAV_SCALED_PRESSURE) a->sensor_ms = qp_mav_get_u32(m->payload);
             uint32_t t = a->sensor_clock ? a->sensor_ms : h->now_ms(h->ctx);
-            apply_message(a, &m, t);
-            if (a->sensor_clock && m.msgid == QP_MAV_SCALED_PRESSURE) {
+            apply_message(a, m, t);
+            if (a->sensor_clock && m->msgid == QP_MAV_SCALED_PRESSURE) {
                 /* one estimator step per sensor row, telemetry every 10 steps */
                 step(a, t);
                 if (a->steps % 10u == 0u) telemetry(a, t);

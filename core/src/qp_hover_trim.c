@@ -8,11 +8,12 @@ typedef struct {
     const qp_hover_op *op;
     qp_hover_ws *ws;
     qp_real ct_target, ftol;
-    qp_hover_result res;
+    qp_hover_result *res; /* the last completed solve (sliced: in the record, off the stack) */
     qp_real last_x;
     qp_status last_st;
     unsigned solves, done; /* rotor solves started, completed */
     uint32_t evals, budget; /* annulus evaluations spent; budget (0: none) */
+    qp_hover_resume *rs;    /* sliced (NULL: not) */
 } trim_ctx;
 
 /* The evaluations a solve may still spend: 0 without a budget, else at least 1 (which no
@@ -28,19 +29,59 @@ static uint32_t trim_left(const trim_ctx *t)
 #define TH_MAX (QP_C(45.0) * QP_DEG)
 #define MAX_SOLVES QP_HOVER_MAX_TRIM_SOLVES
 
+/* Sliced: a rotor solve completed in an earlier slice, replayed from the record (its CT error,
+ * status and evaluations; its effects on the workspace are there already). */
+static bool trim_replay(trim_ctx *t, qp_real theta, qp_real *f, qp_status *s, uint32_t *used)
+{
+    qp_hover_resume *rs = t->rs;
+    if (rs == NULL || rs->trim_k >= rs->trim_n) return false;
+    unsigned k = rs->trim_k++;
+    rs->replayed_solves++;
+    *used = rs->trim_used[k];
+    *s = rs->trim_st[k];
+    *f = rs->trim_f[k];
+    if (memcmp(&rs->trim_x[k], &theta, sizeof theta) != 0) *s = QP_ERR_NO_SOLUTION; /* another path: never expected */
+    return true;
+}
+
+static void trim_record(trim_ctx *t, qp_real theta, qp_real f, qp_status s, uint32_t used)
+{
+    qp_hover_resume *rs = t->rs;
+    if (rs == NULL || !rs->limited) return; /* cannot stop: nothing to replay */
+    /* the bound holds by the trim's limits (QP_HOVER_MAX_TRIM_CALLS); never past the record */
+    if (rs->trim_n < QP_HOVER_MAX_TRIM_CALLS) {
+        rs->trim_x[rs->trim_n] = theta;
+        rs->trim_f[rs->trim_n] = f;
+        rs->trim_st[rs->trim_n] = s;
+        rs->trim_used[rs->trim_n] = used;
+        rs->trim_n++;
+    }
+    rs->trim_k = rs->trim_n;
+}
+
 static qp_status trim_fn(void *ctx, qp_real theta, qp_real *f)
 {
     trim_ctx *t = (trim_ctx *)ctx;
     uint32_t used;
-    qp_status s = hv_solve(t->rotor, t->op, theta, t->ws, &t->res, NULL, trim_left(t), &used);
-    t->evals += used;
+    qp_real fr = QP_C(0.0);
+    qp_status s;
+    if (trim_replay(t, theta, &fr, &s, &used)) {
+        t->evals += used;
+    } else {
+        s = hv_solve(t->rotor, t->op, theta, t->ws, t->res, NULL, trim_left(t), &used, t->rs);
+        if (s == HV_YIELD) return s;
+        t->evals += used;
+        if (s == HV_OUT_OF_BUDGET) return s;
+        if (!QP_IS_ERROR(s)) fr = t->res->ct - t->ct_target;
+        trim_record(t, theta, fr, s, used);
+    }
     if (s == HV_OUT_OF_BUDGET) return s;
     t->last_x = theta;
     t->last_st = s;
     t->solves++;
     if (QP_IS_ERROR(s)) return s;
     t->done++;
-    *f = t->res.ct - t->ct_target;
+    *f = fr;
     /* Warnings of intermediate iterates (e.g. an annulus without lift at a low trial pitch) do
      * not describe the answer: only the final solve's status is reported. */
     return QP_OK;
@@ -241,11 +282,12 @@ static qp_status trim_run(trim_ctx *t, qp_real vt, qp_hover_result *out, qp_hove
     uint32_t evals = t->evals;
     if (t->solves > 0 && t->last_x == x && stations == NULL) {
         /* the last solve was at the answer: its state is already in ws */
-        *out = t->res;
+        *out = *t->res;
         s = t->last_st;
     } else {
         uint32_t used;
-        s = hv_solve(rotor, op, x, ws, out, stations, trim_left(t), &used);
+        s = hv_solve(rotor, op, x, ws, out, stations, trim_left(t), &used, t->rs);
+        if (s == HV_YIELD) return s;
         t->evals += used;
         if (QP_IS_ERROR(s)) return s;
         solves++;
@@ -263,9 +305,28 @@ static qp_status trim_run(trim_ctx *t, qp_real vt, qp_hover_result *out, qp_hove
     return s | warn;
 }
 
+static qp_status trim_entry(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                            qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs,
+                            qp_hover_result *last);
+
 qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n,
                         qp_hover_ws *ws, qp_hover_result *out, qp_hover_stations *stations,
                         qp_diag *diag)
+{
+    qp_hover_result last; /* the trim's last completed solve */
+    return trim_entry(rotor, op, thrust_n, ws, out, stations, diag, NULL, &last);
+}
+
+qp_status hv_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                  qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs)
+{
+    /* the record holds the last completed solve: a resumed slice reads it, and it is off the stack */
+    return trim_entry(rotor, op, thrust_n, ws, out, stations, diag, rs, &rs->trim_res);
+}
+
+static qp_status trim_entry(const qp_rotor *rotor, const qp_hover_op *op, qp_real thrust_n, qp_hover_ws *ws,
+                            qp_hover_result *out, qp_hover_stations *stations, qp_diag *diag, qp_hover_resume *rs,
+                            qp_hover_result *last)
 {
     qp_status s = hv_check_common(rotor, op, ws, out, diag);
     if (s != QP_OK) return s;
@@ -285,15 +346,20 @@ qp_status qp_hover_trim(const qp_rotor *rotor, const qp_hover_op *op, qp_real th
     t.ct_target = thrust_n / (op->air.density_kg_m3 * area * vt * vt);
     t.ftol = CT_RTOL * t.ct_target;
     t.budget = ws->eval_budget;
+    t.rs = rs;
+    t.res = last;
+    if (rs) rs->trim_k = 0; /* replay this trim's completed solves from the first */
     ws->budget_hit = false;
     s = trim_run(&t, vt, out, stations);
+    if (s == HV_YIELD) return s;
+    if (rs) rs->trim_n = rs->trim_k = 0; /* finished: the next trim records afresh */
     ws->evaluations = t.evals; /* the whole trim's, also when stopped */
     if (s != HV_OUT_OF_BUDGET) return s;
     /* Out of budget: the last complete rotor solve, flagged (ws keeps its collective; the annuli
      * of a solve stopped part-way hold that solve's phi, a starting point as good) */
     ws->budget_hit = true;
     if (t.done == 0) return QP_ERR_NO_SOLUTION;
-    *out = t.res;
+    *out = *t.res;
     out->trim_iterations = (uint16_t)t.solves;
     out->evaluations = t.evals;
     return (t.last_st & ~QP_WARN_NOT_CONVERGED) | QP_WARN_NOT_CONVERGED;
