@@ -1,6 +1,5 @@
 /* Airfoil table lookup: constant-time in alpha, linear in ln(Re) and Mach, with corrections. */
-#include "qp_airfoil.h"
-#include "qp_math.h"
+#include "qp_airfoil_lookup.h"
 
 const char *qp_status_str(qp_status s)
 {
@@ -91,77 +90,16 @@ qp_status qp_compressibility_factor(qp_compressibility model, qp_real mach,
     return st;
 }
 
-/* Locate alpha (degrees, already in [-180, 180)) on the piecewise-uniform grid. */
-static void alpha_index(qp_real a_deg, unsigned *idx, qp_real *frac, qp_real *step_rad)
+/* The general path: the checks, the wrap, C81 tables (Mach axis), compressibility. */
+qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad, qp_real reynolds, qp_real ln_re,
+                                    qp_real mach, const qp_airfoil_options *options, qp_airfoil_hint *hint,
+                                    qp_coeffs *out)
 {
-    const qp_real in_deg = (qp_real)QP_TABLE_ALPHA_IN_DEG;
-    const qp_real s_in = (qp_real)QP_TABLE_STEP_IN_DEG;
-    const qp_real s_out = (qp_real)QP_TABLE_STEP_OUT_DEG;
-    qp_real s;
-    unsigned base, nseg;
-    if (a_deg < -in_deg) {
-        s = (a_deg + QP_C(180.0)) / s_out;
-        base = 0;
-        nseg = QP_TABLE_N_OUT;
-        *step_rad = s_out * QP_DEG;
-    } else if (a_deg <= in_deg) {
-        s = (a_deg + in_deg) / s_in;
-        base = QP_TABLE_N_OUT;
-        nseg = QP_TABLE_N_IN - 1;
-        *step_rad = s_in * QP_DEG;
-    } else {
-        s = (a_deg - in_deg) / s_out;
-        base = QP_TABLE_N_OUT + QP_TABLE_N_IN - 1;
-        nseg = QP_TABLE_N_OUT;
-        *step_rad = s_out * QP_DEG;
-    }
-    qp_real fl = qp_floor(s);
-    int i = (int)fl;
-    if (i < 0) i = 0;
-    if (i > (int)nseg - 1) i = (int)nseg - 1;
-    *idx = base + (unsigned)i;
-    *frac = qp_clamp(s - (qp_real)i, QP_C(0.0), QP_C(1.0));
-}
-
-/* Locate x on an ascending axis; returns lower index and weight, flags clamping. Values within
- * 1e-6 of an end count as inside: the axes are stored as float, so a double build would
- * otherwise warn at a grid point such as Re = 50000 exactly. */
-static bool axis_locate(const float *ax, unsigned n, qp_real x, unsigned *i0, qp_real *w)
-{
-    const qp_real tol = QP_C(1e-6);
-    if (n == 1) {
-        *i0 = 0;
-        *w = QP_C(0.0);
-        return false;
-    }
-    if (x <= (qp_real)ax[0]) {
-        *i0 = 0;
-        *w = QP_C(0.0);
-        return x < (qp_real)ax[0] - tol;
-    }
-    if (x >= (qp_real)ax[n - 1]) {
-        *i0 = n - 2;
-        *w = QP_C(1.0);
-        return x > (qp_real)ax[n - 1] + tol;
-    }
-    unsigned i = 0;
-    while (i + 2 < n && x >= (qp_real)ax[i + 1]) i++;
-    *i0 = i;
-    *w = (x - (qp_real)ax[i]) / ((qp_real)ax[i + 1] - (qp_real)ax[i]);
-    return false;
-}
-
-qp_status qp_airfoil_coeffs(const qp_airfoil_table *table, qp_real alpha_rad, qp_real reynolds,
-                            qp_real mach, const qp_airfoil_options *options, qp_coeffs *out)
-{
-    const qp_airfoil_table *t = table;
-    if (t == NULL || out == NULL) return QP_ERR_NULL;
     if (!qp_finite(alpha_rad) || !qp_finite(reynolds) || !qp_finite(mach)) return QP_ERR_NONFINITE;
     if (reynolds < QP_C(0.0) || mach < QP_C(0.0)) return QP_ERR_RANGE;
     qp_status st = QP_OK;
 
-    /* Wrap to [-pi, pi): fmod-free so float and double builds behave alike. The checks sit off
-     * the common path (angles in range, XFOIL tables): one lookup is a few hundred instructions. */
+    /* Wrap to [-pi, pi): fmod-free so float and double builds behave alike. */
     qp_real a = alpha_rad;
     if (a < -QP_PI || a >= QP_PI) {
         /* beyond this the wrap loses the angle (and the index conversion would overflow) */
@@ -173,68 +111,68 @@ qp_status qp_airfoil_coeffs(const qp_airfoil_table *table, qp_real alpha_rad, qp
     }
     unsigned ia;
     qp_real fa, step_rad;
-    alpha_index(a / QP_DEG, &ia, &fa, &step_rad);
+    qp_airfoil_alpha_index(a / QP_DEG, &ia, &fa, &step_rad);
 
     unsigned ir, im;
     qp_real wr, wm;
-    /* ln(0) is -inf: Re below the first grid point is detected before taking the log. */
-    qp_real lre = reynolds > QP_C(0.0) ? qp_log(reynolds) : -QP_HUGE;
-    if (axis_locate(t->log_re, t->n_re, lre, &ir, &wr)) st |= QP_WARN_RE_CLAMPED;
-    if (axis_locate(t->mach, t->n_mach, mach, &im, &wm)) st |= QP_WARN_MACH_CLAMPED;
+    uint8_t hint_m = 0;
+    if (qp_airfoil_axis_locate(t->log_re, t->n_re, ln_re, &hint->i_re, &ir, &wr))
+        st |= QP_WARN_RE_CLAMPED;
+    if (qp_airfoil_axis_locate(t->mach, t->n_mach, mach, &hint_m, &im, &wm)) st |= QP_WARN_MACH_CLAMPED;
 
-    qp_real cl = QP_C(0.0), cd = QP_C(0.0), cm = QP_C(0.0), dcl = QP_C(0.0);
+    qp_coeffs c;
     if (t->n_mach == 1) {
-        /* the common case (XFOIL tables): two Reynolds columns, no Mach axis */
-        size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + ia, b1 = t->n_re > 1 ? b0 + QP_TABLE_N_ALPHA : b0;
-        qp_real w1 = t->n_re > 1 ? wr : QP_C(0.0), w0 = QP_C(1.0) - w1;
-        qp_real l0 = w0 * (qp_real)t->cl[b0] + w1 * (qp_real)t->cl[b1];
-        qp_real l1 = w0 * (qp_real)t->cl[b0 + 1] + w1 * (qp_real)t->cl[b1 + 1];
-        qp_real d0 = w0 * (qp_real)t->cd[b0] + w1 * (qp_real)t->cd[b1];
-        qp_real d1 = w0 * (qp_real)t->cd[b0 + 1] + w1 * (qp_real)t->cd[b1 + 1];
-        qp_real m0 = w0 * (qp_real)t->cm[b0] + w1 * (qp_real)t->cm[b1];
-        qp_real m1 = w0 * (qp_real)t->cm[b0 + 1] + w1 * (qp_real)t->cm[b1 + 1];
-        cl = l0 + fa * (l1 - l0);
-        dcl = l1 - l0;
-        cd = d0 + fa * (d1 - d0);
-        cm = m0 + fa * (m1 - m0);
-    } else {
-        /* C81 tables ignore the option, but a value that is no qp_compressibility is an error */
-        if (options != NULL && options->compressibility != QP_COMPRESS_NONE &&
-            options->compressibility != QP_COMPRESS_PRANDTL_GLAUERT && options->compressibility != QP_COMPRESS_KAPLAN)
-            return QP_ERR_RANGE;
-        unsigned nr = t->n_re > 1 ? 2u : 1u;
-        unsigned nm = t->n_mach > 1 ? 2u : 1u;
-        for (unsigned jr = 0; jr < nr; jr++) {
-            qp_real wjr = nr == 1 ? QP_C(1.0) : (jr == 0 ? QP_C(1.0) - wr : wr);
-            for (unsigned jm = 0; jm < nm; jm++) {
-                qp_real wjm = nm == 1 ? QP_C(1.0) : (jm == 0 ? QP_C(1.0) - wm : wm);
-                qp_real w = wjr * wjm;
-                size_t base = ((size_t)(ir + jr) * t->n_mach + (im + jm)) * QP_TABLE_N_ALPHA + ia;
-                qp_real l0 = (qp_real)t->cl[base], l1 = (qp_real)t->cl[base + 1];
-                cl += w * (l0 + fa * (l1 - l0));
-                dcl += w * (l1 - l0);
-                qp_real d0 = (qp_real)t->cd[base], d1 = (qp_real)t->cd[base + 1];
-                cd += w * (d0 + fa * (d1 - d0));
-                qp_real m0 = (qp_real)t->cm[base], m1 = (qp_real)t->cm[base + 1];
-                cm += w * (m0 + fa * (m1 - m0));
-            }
+        /* XFOIL tables: as the inline path, then the compressibility correction */
+        qp_airfoil_blend_xfoil(t, ia, fa, step_rad, ir, wr, &c);
+        if (options != NULL && options->compressibility != QP_COMPRESS_NONE) {
+            qp_real k;
+            qp_status cs = qp_compressibility_factor(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
+            if (QP_IS_ERROR(cs)) return cs;
+            st |= cs;
+            c.cl *= k;
+            c.cm *= k;
+            c.dcl_dalpha *= k;
         }
+        *out = c;
+        return st;
     }
-    dcl /= step_rad;
-
-    if (t->n_mach == 1 && options != NULL && options->compressibility != QP_COMPRESS_NONE) {
-        qp_real k;
-        qp_status cs = qp_compressibility_factor(options->compressibility, mach,
-                                                 (qp_real)t->thickness_ratio, &k);
-        if (QP_IS_ERROR(cs)) return cs;
-        st |= cs;
-        cl *= k;
-        cm *= k;
-        dcl *= k;
+    /* C81 tables ignore the option, but a value that is no qp_compressibility is an error */
+    if (options != NULL && options->compressibility != QP_COMPRESS_NONE &&
+        options->compressibility != QP_COMPRESS_PRANDTL_GLAUERT && options->compressibility != QP_COMPRESS_KAPLAN)
+        return QP_ERR_RANGE;
+    qp_real cl = QP_C(0.0), cd = QP_C(0.0), cm = QP_C(0.0), dcl = QP_C(0.0);
+    unsigned nr = t->n_re > 1 ? 2u : 1u;
+    unsigned nm = t->n_mach > 1 ? 2u : 1u;
+    for (unsigned jr = 0; jr < nr; jr++) {
+        qp_real wjr = nr == 1 ? QP_C(1.0) : (jr == 0 ? QP_C(1.0) - wr : wr);
+        for (unsigned jm = 0; jm < nm; jm++) {
+            qp_real wjm = nm == 1 ? QP_C(1.0) : (jm == 0 ? QP_C(1.0) - wm : wm);
+            qp_real w = wjr * wjm;
+            size_t base = ((size_t)(ir + jr) * t->n_mach + (im + jm)) * QP_TABLE_N_ALPHA + ia;
+            qp_real l0 = (qp_real)t->cl[base], l1 = (qp_real)t->cl[base + 1];
+            cl += w * (l0 + fa * (l1 - l0));
+            dcl += w * (l1 - l0);
+            qp_real d0 = (qp_real)t->cd[base], d1 = (qp_real)t->cd[base + 1];
+            cd += w * (d0 + fa * (d1 - d0));
+            qp_real m0 = (qp_real)t->cm[base], m1 = (qp_real)t->cm[base + 1];
+            cm += w * (m0 + fa * (m1 - m0));
+        }
     }
     out->cl = cl;
     out->cd = cd;
     out->cm = cm;
-    out->dcl_dalpha = dcl;
+    out->dcl_dalpha = dcl / step_rad;
     return st;
+}
+
+qp_status qp_airfoil_coeffs(const qp_airfoil_table *table, qp_real alpha_rad, qp_real reynolds, qp_real mach,
+                            const qp_airfoil_options *options, qp_coeffs *out)
+{
+    if (table == NULL || out == NULL) return QP_ERR_NULL;
+    /* the general path repeats the checks; here they come first, as they always have, and
+     * cover the Mach number, which the inline path does not read */
+    if (!qp_finite(alpha_rad) || !qp_finite(reynolds) || !qp_finite(mach)) return QP_ERR_NONFINITE;
+    if (reynolds < QP_C(0.0) || mach < QP_C(0.0)) return QP_ERR_RANGE;
+    qp_airfoil_hint hint = {0};
+    return qp_airfoil_lookup(table, alpha_rad, reynolds, mach, options, &hint, out);
 }

@@ -1,6 +1,7 @@
 /* Hover and axial flight by blade element momentum theory, solved annulus by annulus on phi. */
 #include "qp_hover_internal.h"
 #include "qp_hover_corr.h"
+#include "qp_airfoil_lookup.h"
 
 #include <string.h>
 
@@ -11,6 +12,7 @@ typedef struct {
     qp_real re_per_u, mach_per_u;    /* Reynolds and Mach numbers per unit U (U by Omega R) */
     const qp_airfoil_table *table;
     const qp_airfoil_options *aero;
+    qp_airfoil_hint hint;            /* the lookup's Reynolds interval, from the last evaluation */
     bool tip, root, options, swirl, far_wake; /* options: any of qp_hover_physics set */
     qp_real cd_scale, mom_scale;     /* calibration factors: Cd multiplier, 1 / induced factor^2 */
     /* outputs of the last evaluation, at phi_last with status st_last */
@@ -72,7 +74,7 @@ static qp_status annulus_residual(void *ctx, qp_real phi, qp_real *g)
     a->u = a->r / cp;
     a->re = a->re_per_u * a->u;
     a->mach = a->mach_per_u * a->u;
-    qp_status st = qp_airfoil_coeffs(a->table, a->theta - phi, a->re, a->mach, a->aero, &a->c);
+    qp_status st = qp_airfoil_lookup(a->table, a->theta - phi, a->re, a->mach, a->aero, &a->hint, &a->c);
     if (QP_IS_ERROR(st)) return st;
     if (a->options) return residual_options(a, phi, sp, cp, st, g);
     qp_real f = QP_C(1.0), pa = qp_fabs(phi);
@@ -283,6 +285,7 @@ static qp_status hv_solve_run(const qp_rotor *rotor, const qp_hover_op *op, qp_r
         a.mach_per_u = vt / op->air.speed_of_sound_m_s;
         a.table = rotor->airfoil[i];
         a.aero = &op->aero;
+        a.hint.i_re = 0;
         a.tip = op->tip_loss;
         a.root = op->root_loss && rotor->r0 > QP_C(0.0);
         a.swirl = rotor->physics.swirl;

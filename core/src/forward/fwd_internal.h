@@ -5,6 +5,7 @@
 
 #include "qp_forward.h"
 #include "../qp_math.h"
+#include "../qp_airfoil_lookup.h"
 #include "../qp_root.h"
 
 #include <string.h>
@@ -59,6 +60,12 @@ typedef struct {
     qp_real ms_c1[QP_MAX_STATIONS], ms_c3[QP_MAX_STATIONS];
     qp_real ms_even[QP_MAX_STATIONS][MS_HARMONICS / 2 + 1]; /* c0/2, then c2, c4, ... (mixed) */
     qp_real ftip[QP_MAX_STATIONS];
+    /* per station, set with the controls (fwd_ctx_controls): Reynolds number per unit U (U by
+     * Omega R), q c dr (N per unit coefficient and U^2, by R), 1 / dr; the lookup's hints */
+    qp_real re_per_u[QP_MAX_STATIONS], fq_per_u2[QP_MAX_STATIONS], inv_dr[QP_MAX_STATIONS];
+    qp_real mach_per_u, sg_per_fq;        /* Mach number per unit U; Nb / (2 pi R q) */
+    qp_airfoil_hint hint[QP_MAX_STATIONS];
+    bool plain[QP_MAX_STATIONS];          /* qp_airfoil_is_plain of the station's table */
     qp_real cos_psi[QP_MAX_AZIMUTH], sin_psi[QP_MAX_AZIMUTH];
     unsigned n_psi, n_state;
     qp_real nu_b2, nu_bt2;                /* with spring terms */

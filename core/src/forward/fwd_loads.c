@@ -1,29 +1,15 @@
 /* Forward flight: blade section loads, the blade equations of motion and the azimuth integrator. */
 #include "fwd_internal.h"
 
-static qp_real inflow_at(const fctx *c, unsigned i, unsigned k)
+/* Mangler-Squire's inflow at station i for the azimuth whose cos(n psi) are in cn[0..MS_HARMONICS]. */
+static qp_real inflow_mangler(const fctx *c, unsigned i, const qp_real *cn)
 {
-    qp_real r = c->rot->r[i];
-    if (c->mangler) {
-        qp_real s = c->ms_even[i][0];
-        /* odd terms: n = 1 (both types) and n = 3 (type III), (-1)^n c_n cos(n psi) */
-        qp_real cp = c->cos_psi[k];
-        s += -c->ms_c1[i] * cp;
-        qp_real c3 = cp * (QP_C(4.0) * cp * cp - QP_C(3.0));
-        s += -c->ms_c3[i] * c3;
-        /* even terms via the Chebyshev recurrence cos(n psi) */
-        qp_real cnm1 = cp, cn = QP_C(2.0) * cp * cp - QP_C(1.0); /* cos psi, cos 2 psi */
-        for (unsigned m = 1; m <= MS_HARMONICS / 2; m++) {
-            s += c->ms_even[i][m] * cn; /* (-1)^n = +1 for even n */
-            qp_real n1 = QP_C(2.0) * cp * cn - cnm1;
-            qp_real n2 = QP_C(2.0) * cp * n1 - cn;
-            cnm1 = n1;
-            cn = n2;
-        }
-        return c->ms_scale * s;
-    }
-    return c->lambda0 * (QP_C(1.0) + c->kx * r * c->cos_psi[k] + c->ky * r * c->sin_psi[k]) +
-           r * (c->l1s * c->sin_psi[k] + c->l1c * c->cos_psi[k]);
+    qp_real s = c->ms_even[i][0];
+    /* odd terms: n = 1 (both types) and n = 3 (type III), (-1)^n c_n cos(n psi) */
+    s += -c->ms_c1[i] * cn[1];
+    s += -c->ms_c3[i] * cn[3];
+    for (unsigned m = 1; m <= MS_HARMONICS / 2; m++) s += c->ms_even[i][m] * cn[2 * m]; /* (-1)^n = +1 */
+    return c->ms_scale * s;
 }
 
 /* Spanwise force integrals of one blade: R int F dr and R^2 int F r dr (N, N m). */
@@ -32,84 +18,126 @@ typedef struct {
     qp_real mp; /* aerodynamic pitching moment about the quarter-chord line (N m, nose up +) */
 } blade_int;
 
-/* Blade loads at azimuth index k (cos/sin of the blade's azimuth given) for flap angle beta
+/* The blade-1 section grid of a recorded step (qp_forward_sections_eval). */
+static void record_section(fctx *c, unsigned k, unsigned i, qp_real lam, qp_real ut, qp_real up, qp_real alpha,
+                           qp_real u, qp_real u2, const qp_coeffs *co, qp_real cfz)
+{
+    qp_forward_section *g = &c->grid->s[k][i];
+    g->lambda_i = lam;
+    g->ut = ut;
+    g->up = up;
+    g->alpha_rad = alpha;
+    g->mach = c->mach_per_u * u;
+    g->cl = co->cl;
+    g->cd = co->cd;
+    g->thrust_n_m = c->fq_per_u2[i] / c->rot->dr[i] * u2 * cfz;
+}
+
+/*
+ * Blade loads at azimuth index k (cos/sin of the blade's azimuth given) for flap angle beta
  * (total), flap rate, lag angle and rate. e_fl: hinge of the flap rate term. Records hub loads
- * (weight per azimuth step) when rec. */
+ * (weight per azimuth step) when rec. The inner loop runs once per blade element and azimuth
+ * step, the solver's unit of work: everything that does not change along the span is taken out
+ * of it (the inflow and U_P, U_T are linear in r for the linear inflow models), and the recorded
+ * hub coefficients follow from the span integrals, since sigma_i / (2 q c_i) = Nb / (2 pi R q)
+ * is the same at every station (qp_rotor_init's sigma): CT = Nb w / (2 pi R q) sum fq C_Fz, etc.
+ */
 static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real beta, qp_real dbeta, qp_real zeta,
                         qp_real dzeta, qp_real e_fl, blade_int *bi, bool rec, qp_real weight)
 {
     const qp_rotor *rot = c->rot;
     const qp_forward_op *op = c->op;
-    qp_real e_ll = c->hub->def.lag_hinge_r;
-    qp_real R = rot->radius_m, q = QP_C(0.5) * c->rho * c->vt * c->vt;
+    const qp_airfoil_options *aero = &op->aero;
+    const unsigned n = rot->n;
+    const qp_real e_ll = c->hub->def.lag_hinge_r, R = rot->radius_m;
     qp_real cb = qp_cos(beta), sb = qp_sin(beta), cz = qp_cos(zeta), sz = qp_sin(zeta);
+    qp_real czcb = cz * cb, sbsz = sb * sz, szcb = sz * cb, sbcz = sb * cz;
     qp_real theta_c = op->collective_rad + op->cyclic_1c_rad * cp + op->cyclic_1s_rad * sp;
-    blade_int t = {0, 0, 0, 0, 0, 0, 0};
-    for (unsigned i = 0; i < rot->n; i++) {
-        qp_real r = rot->r[i], dr = rot->dr[i], ch = rot->chord_m[i];
-        qp_real lam = inflow_at(c, i, k);
-        qp_real up = c->mu_z + lam + (r - e_fl) * dbeta + c->mu_x * beta * cp;
-        qp_real ut = r + c->mu_x * sp - (r - e_ll) * dzeta;
+    /* U_P = up0 + lam + dbeta r, U_T = ut0 + ut1 r. Linear inflow models: lam = lam0 + lam1 r,
+     * folded into U_P; Mangler-Squire: lam from lam_ms (lam0 = lam1 = 0). */
+    const bool ms = c->mangler;
+    qp_real lam0 = ms ? QP_C(0.0) : c->lambda0;
+    qp_real lam1 = ms ? QP_C(0.0) : c->lambda0 * (c->kx * cp + c->ky * sp) + c->l1s * sp + c->l1c * cp;
+    qp_real upa = c->mu_z + c->mu_x * beta * cp - e_fl * dbeta + lam0, upb = dbeta + lam1;
+    qp_real ut0 = c->mu_x * sp + e_ll * dzeta, ut1 = QP_C(1.0) - dzeta;
+    qp_real lam_ms[QP_MAX_STATIONS];
+    if (ms) {
+        qp_real cn[MS_HARMONICS + 1]; /* cos(n psi) by the Chebyshev recurrence, once per azimuth */
+        cn[0] = QP_C(1.0);
+        cn[1] = cp;
+        for (unsigned m = 2; m <= MS_HARMONICS; m++) cn[m] = QP_C(2.0) * cp * cn[m - 1] - cn[m - 2];
+        for (unsigned i = 0; i < n; i++) lam_ms[i] = inflow_mangler(c, i, cn);
+    }
+    const qp_real mpu = c->mach_per_u;
+    qp_real fz = 0, fzr = 0, fr = 0, frr = 0, fx = 0, fxr = 0, mp = 0, s_ind = 0, s_po = 0;
+    qp_status warn = QP_OK, err = QP_OK;
+    const qp_real kw = c->sg_per_fq * weight; /* sigma/2 U^2 dr per step = kw fq */
+    for (unsigned i = 0; i < n; i++) {
+        qp_real r = rot->r[i];
+        qp_real up = upa + upb * r;
+        if (ms) up += lam_ms[i];
+        qp_real ut = ut0 + ut1 * r;
         qp_real phi = qp_atan2_fast(up, ut);
         qp_real u2 = up * up + ut * ut, u = qp_sqrt(u2);
+        qp_real alpha = theta_c + rot->twist_rad[i] - phi;
         qp_coeffs co;
-        qp_status s = qp_airfoil_coeffs(rot->airfoil[i], theta_c + rot->twist_rad[i] - phi,
-                                        c->rho * c->vt * u * ch / op->air.viscosity_pa_s,
-                                        c->vt * u / op->air.speed_of_sound_m_s, &op->aero, &co);
-        if (QP_IS_ERROR(s)) {
-            c->st = s;
-            co.cl = QP_C(0.0);
-            co.cd = QP_C(0.0);
-            co.cm = QP_C(0.0);
-        } else if (rec) {
-            c->st |= s;
+        const qp_airfoil_table *tab = rot->airfoil[i];
+        qp_real re = c->re_per_u[i] * u, mach = mpu * u;
+        qp_real lre = qp_airfoil_ln_re_fast(re);
+        qp_status s = c->plain[i] ? qp_airfoil_lookup_plain(tab, alpha, re, lre, mach, aero, &c->hint[i], &co)
+                                  : qp_airfoil_coeffs_general(tab, alpha, re, lre, mach, aero, &c->hint[i], &co);
+        if (s != QP_OK) {
+            if (QP_IS_ERROR(s)) {
+                err = s;
+                co.cl = co.cd = co.cm = QP_C(0.0);
+            } else {
+                warn |= s;
+            }
         }
-        /* sin and cos of phi = atan2(U_P, U_T) without trigonometry */
-        qp_real sph = u > QP_C(0.0) ? up / u : QP_C(0.0), cph = u > QP_C(0.0) ? ut / u : QP_C(1.0);
+        /* sin and cos of phi = atan2(U_P, U_T) without trigonometry (at U = 0 every load below
+         * is zero, whatever they are) */
+        qp_real iu = QP_C(1.0) / qp_max(u, QP_C(1e-30));
+        qp_real sph = up * iu, cph = ut * iu;
         qp_real cx = co.cl * sph + co.cd * cph, czz = (co.cl * cph - co.cd * sph) * c->ftip[i];
-        qp_real cfx = cz * cb * cx - sb * sz * czz;
-        qp_real cfr = -sz * cb * cx - sb * cz * czz;
+        qp_real cfx = czcb * cx - sbsz * czz;
+        qp_real cfr = -szcb * cx - sbcz * czz;
         qp_real cfz = cb * czz;
-        qp_real fq = q * u2 * ch * dr; /* N per unit coefficient over the annulus / R */
-        if (c->grid_blade) {
-            qp_forward_section *g = &c->grid->s[k][i];
-            g->lambda_i = lam;
-            g->ut = ut;
-            g->up = up;
-            g->alpha_rad = theta_c + rot->twist_rad[i] - phi;
-            g->mach = c->vt * u / op->air.speed_of_sound_m_s;
-            g->cl = co.cl;
-            g->cd = co.cd;
-            g->thrust_n_m = q * u2 * ch * cfz;
-        }
-        t.fz += fq * cfz;
-        t.fzr += fq * cfz * r;
-        t.fr += fq * cfr;
-        t.frr += fq * cfr * r;
-        t.fx += fq * cfx;
-        t.fxr += fq * cfx * r;
-        t.mp += fq * ch * co.cm;
+        qp_real fq = c->fq_per_u2[i] * u2; /* N per unit coefficient over the annulus / R */
+        qp_real fqz = fq * cfz, fqx = fq * cfx, fqr = fq * cfr;
+        fz += fqz;
+        fzr += fqz * r;
+        fr += fqr;
+        frr += fqr * r;
+        fx += fqx;
+        fxr += fqx * r;
+        mp += fq * rot->chord_m[i] * co.cm;
         if (rec) {
-            qp_real sg = rot->sigma[i] * QP_C(0.5) * u2 * dr * weight; /* sigma/2 U^2 dr per step */
-            c->ct += sg * cfz;
-            c->ch += sg * (cfx * sp + cfr * cp);
-            c->cy += sg * (-cfx * cp + cfr * sp);
-            c->cq += sg * cfx * r;
-            c->cmx += sg * cfz * r * sp;
-            c->cmy += sg * cfz * r * cp;
-            c->cpi_ind += sg * cfz * lam;
-            c->cpo += sg * co.cd * cph * r;
+            if (ms) s_ind += fqz * lam_ms[i];
+            s_po += fq * co.cd * cph * r;
             c->phi_sum[i] += phi * weight;
-            c->dct_r[i] += sg * cfz / dr;
+            c->dct_r[i] += kw * fqz * c->inv_dr[i];
+            if (c->grid_blade) record_section(c, k, i, lam0 + lam1 * r + (ms ? lam_ms[i] : QP_C(0.0)), ut, up, alpha, u, u2, &co, cfz);
         }
     }
-    bi->fz = t.fz * R;
-    bi->fr = t.fr * R;
-    bi->fx = t.fx * R;
-    bi->fzr = t.fzr * R * R;
-    bi->frr = t.frr * R * R;
-    bi->fxr = t.fxr * R * R;
-    bi->mp = t.mp * R;
+    if (err != QP_OK) c->st = err;
+    else if (rec && !QP_IS_ERROR(c->st)) c->st |= warn;
+    if (rec) {
+        c->ct += kw * fz;
+        c->ch += kw * (fx * sp + fr * cp);
+        c->cy += kw * (-fx * cp + fr * sp);
+        c->cq += kw * fxr;
+        c->cmx += kw * fzr * sp;
+        c->cmy += kw * fzr * cp;
+        c->cpi_ind += kw * (s_ind + lam0 * fz + lam1 * fzr); /* sum fq C_Fz lam */
+        c->cpo += kw * s_po;
+    }
+    bi->fz = fz * R;
+    bi->fr = fr * R;
+    bi->fx = fx * R;
+    bi->fzr = fzr * R * R;
+    bi->frr = frr * R * R;
+    bi->fxr = fxr * R * R;
+    bi->mp = mp * R;
 }
 
 /* dx/dpsi for the hub kind. x: articulated {b, b*, z, z*}; teeter stiff {bT, bT*};

@@ -162,9 +162,20 @@ qp_status fwd_ctx_init(fctx *c, const qp_rotor *rotor, const qp_hub *hub, const 
 /* Controls and shaft angle of the next revolutions (op must outlive their use). */
 void fwd_ctx_controls(fctx *c, const qp_forward_op *op)
 {
+    const qp_rotor *rot = c->rot;
     c->op = op;
     c->mu_x = op->speed_m_s * qp_cos(op->shaft_angle_rad) / c->vt;
     c->mu_z = op->speed_m_s * qp_sin(op->shaft_angle_rad) / c->vt;
+    /* the blade element's constants (the air state may differ between calls) */
+    qp_real q = QP_C(0.5) * c->rho * c->vt * c->vt;
+    c->mach_per_u = c->vt / op->air.speed_of_sound_m_s;
+    c->sg_per_fq = (qp_real)rot->n_blades / (QP_C(2.0) * QP_PI * rot->radius_m * q);
+    for (unsigned i = 0; i < rot->n; i++) {
+        c->re_per_u[i] = c->rho * c->vt * rot->chord_m[i] / op->air.viscosity_pa_s;
+        c->fq_per_u2[i] = q * rot->chord_m[i] * rot->dr[i];
+        c->inv_dr[i] = QP_C(1.0) / rot->dr[i];
+        c->plain[i] = qp_airfoil_is_plain(rot->airfoil[i], &op->aero);
+    }
 }
 
 /* A cold workspace gets a hover-like guess of the mean inflow and inflow angles; then the tip
