@@ -153,7 +153,7 @@ static inline bool qp_airfoil_is_plain(const qp_airfoil_table *t, const qp_airfo
 /*
  * The lookup for a table with qp_airfoil_is_plain true (t, out not NULL), a hint, and ln_re the
  * caller's ln Re. Inline: alpha within the fine +-25 deg part of the grid and ln_re strictly
- * inside the hinted Reynolds interval (no NaN passes); the rest through the general path, which
+ * inside the hinted Reynolds interval or one of its neighbours (no NaN passes); the rest through the general path, which
  * shares the helpers, so the result is the same either way and does not depend on the hint.
  * With ln_re = qp_airfoil_ln_re(reynolds) it equals qp_airfoil_coeffs bit for bit.
  */
@@ -162,12 +162,27 @@ static inline qp_status qp_airfoil_lookup_plain(const qp_airfoil_table *t, qp_re
                                                 qp_airfoil_hint *hint, qp_coeffs *out)
 {
     const qp_real in_deg = (qp_real)QP_TABLE_ALPHA_IN_DEG;
+    const float *ax = t->log_re;
     unsigned ir = hint->i_re;
     qp_real a_deg = alpha_rad / QP_DEG;
-    if (!(a_deg >= -in_deg && a_deg <= in_deg) || ir + 1u >= t->n_re || !(ln_re > (qp_real)t->log_re[ir]) ||
-        !(ln_re < (qp_real)t->log_re[ir + 1]))
+    if (!(a_deg >= -in_deg && a_deg <= in_deg) || ir + 1u >= t->n_re)
         return qp_airfoil_coeffs_general(t, alpha_rad, reynolds, ln_re, mach, options, hint, out);
-    qp_real lo = (qp_real)t->log_re[ir], hi = (qp_real)t->log_re[ir + 1];
+    qp_real lo = (qp_real)ax[ir], hi = (qp_real)ax[ir + 1];
+    if (!(ln_re > lo)) { /* the interval below, if ln_re lies strictly inside it */
+        if (ir == 0 || !(ln_re < lo && ln_re > (qp_real)ax[ir - 1]))
+            return qp_airfoil_coeffs_general(t, alpha_rad, reynolds, ln_re, mach, options, hint, out);
+        ir--;
+        hi = lo;
+        lo = (qp_real)ax[ir];
+        hint->i_re = (uint8_t)ir;
+    } else if (!(ln_re < hi)) { /* the interval above, likewise */
+        if (ir + 2u >= t->n_re || !(ln_re > hi && ln_re < (qp_real)ax[ir + 2]))
+            return qp_airfoil_coeffs_general(t, alpha_rad, reynolds, ln_re, mach, options, hint, out);
+        ir++;
+        lo = hi;
+        hi = (qp_real)ax[ir + 1];
+        hint->i_re = (uint8_t)ir;
+    }
     /* as qp_airfoil_alpha_index and qp_airfoil_axis_locate there, without the tests that cannot
      * trigger here: a_deg + 25 >= 0, the index at most 100 */
     qp_real s = (a_deg + in_deg) / (qp_real)QP_TABLE_STEP_IN_DEG;

@@ -115,7 +115,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
             if (ms) s_ind += fqz * lam_ms[i];
             s_po += fq * co.cd * cph * r;
             c->phi_sum[i] += phi * weight;
-            c->dct_r[i] += kw * fqz * c->inv_dr[i];
+            if (ms) c->dct_r[i] += kw * fqz * c->inv_dr[i]; /* only Mangler-Squire's fit reads it */
             if (c->grid_blade) record_section(c, k, i, lam0 + lam1 * r + (ms ? lam_ms[i] : QP_C(0.0)), ut, up, alpha, u, u2, &co, cfz);
         }
     }
