@@ -27,9 +27,10 @@ static inline qp_real qp_airfoil_ln_re(qp_real reynolds)
 /*
  * A cheaper ln Re for the forward blade element (once per element and azimuth step). Float
  * builds: x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s), s = (m - 1) / (m + 1),
- * |s| <= 0.1716, by its series to s^7 (the next term, 2 s^9 / 9, is below 2.6e-8): within
- * 1.5e-6 of double-precision log over [1, 1e9], about one float ulp of ln Re
- * (tests/core/test_airfoil_fast.c). It reads any bit pattern: NaN, infinite, zero, negative and
+ * |s| <= 0.1716, by its series to s^7 (the next term, 2 s^9 / 9, is below 2.6e-8), ln 2 split
+ * so that one rounding remains: within 1.1e-6 of double-precision log over [1, 1e9], as libm's
+ * logf (0.96e-6; tests/core/test_airfoil_fast.c). A first version without the split (2e-6)
+ * sent two of 75 trims at 45 m/s off their path (docs/profile.md). It reads any bit pattern: NaN, infinite, zero, negative and
  * subnormal inputs give values below -87 or above 88, outside every Reynolds grid, so they
  * reach the general path's checks. Double builds: log.
  */
@@ -50,7 +51,9 @@ static inline float qp_airfoil_ln_re_fast(float x)
     }
     float s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
     float p = s2 * (0.333333333f + s2 * (0.2f + s2 * 0.142857143f));
-    return (float)e * 0.693147181f + (2.0f * s + 2.0f * s * p);
+    /* ln 2 split so that e ln2_hi is exact: one rounding, at the end */
+    float fe = (float)e;
+    return fe * 0.693145752f + (fe * 1.42860677e-06f + (2.0f * s + 2.0f * s * p));
 }
 #endif
 

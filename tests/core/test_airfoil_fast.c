@@ -243,9 +243,9 @@ static void test_edges_equal_reference(void)
     CHECK(bad == 0);
 }
 
-/* The forward element's ln Re: within 2.5e-6 of double-precision log over [1, 1e9] (the float
- * spacing there is 1.9e-6 above e^16; libm's logf is printed beside it); bad inputs land
- * outside every grid. */
+/* The forward element's ln Re: within 1.1e-6 of double-precision log over [1, 1e9], as libm's
+ * logf (printed beside it; the float spacing is 1.9e-6 above e^16); bad inputs land outside
+ * every grid. */
 static void test_fast_log(void)
 {
     double worst = 0, worst_libm = 0;
@@ -257,7 +257,7 @@ static void test_fast_log(void)
         if (e > worst_libm) worst_libm = e;
     }
     printf("  ln Re: largest error %.2e over [1, 1e9] (libm %.2e)\n", worst, worst_libm);
-    CHECK(worst <= 2.5e-6);
+    CHECK(worst <= 1.1e-6);
 #ifndef QP_REAL_DOUBLE
     const float badv[] = {0.0f, -0.0f, 1e-40f, -1.0f, -3e5f, INFINITY, -INFINITY, NAN, -NAN};
     for (size_t i = 0; i < sizeof badv / sizeof badv[0]; i++) {
