@@ -30,7 +30,7 @@ static inline qp_real qp_airfoil_ln_re(qp_real reynolds)
  * |s| <= 0.1716, by its series to s^7 (the next term, 2 s^9 / 9, is below 2.6e-8), ln 2 split
  * so that one rounding remains: within 1.1e-6 of double-precision log over [1, 1e9], as libm's
  * logf (0.96e-6; tests/core/test_airfoil_fast.c). A first version without the split (2e-6)
- * sent two of 75 trims at 45 m/s off their path (docs/profile.md). It reads any bit pattern: NaN, infinite, zero, negative and
+ * sent four of 75 trims at 45 m/s to the nested fallback, one to a stalled answer (docs/profile.md). It reads any bit pattern: NaN, infinite, zero, negative and
  * subnormal inputs give values below -87 or above 88, outside every Reynolds grid, so they
  * reach the general path's checks. Double builds: log.
  */

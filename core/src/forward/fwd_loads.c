@@ -69,9 +69,12 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         for (unsigned i = 0; i < n; i++) lam_ms[i] = inflow_mangler(c, i, cn);
     }
     const qp_real mpu = c->mach_per_u;
-    qp_real fz = 0, fzr = 0, fr = 0, frr = 0, fx = 0, fxr = 0, mp = 0, s_ind = 0, s_po = 0;
+    /* The flap and lag rotation of (C_x, C_z) is the same at every station: sum fq C_x and
+     * fq C_z (and their moments in r) along the span, rotate once after. */
+    qp_real sx = 0, sz_ = 0, sxr = 0, szr = 0, mp = 0, s_ind = 0, s_po = 0;
     qp_status warn = QP_OK, err = QP_OK;
     const qp_real kw = c->sg_per_fq * weight; /* sigma/2 U^2 dr per step = kw fq */
+    const qp_real kwcb = kw * cb;
     for (unsigned i = 0; i < n; i++) {
         qp_real r = rot->r[i];
         qp_real up = upa + upb * r;
@@ -99,26 +102,27 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         qp_real iu = QP_C(1.0) / qp_max(u, QP_C(1e-30));
         qp_real sph = up * iu, cph = ut * iu;
         qp_real cx = co.cl * sph + co.cd * cph, czz = (co.cl * cph - co.cd * sph) * c->ftip[i];
-        qp_real cfx = czcb * cx - sbsz * czz;
-        qp_real cfr = -szcb * cx - sbcz * czz;
-        qp_real cfz = cb * czz;
         qp_real fq = c->fq_per_u2[i] * u2; /* N per unit coefficient over the annulus / R */
-        qp_real fqz = fq * cfz, fqx = fq * cfx, fqr = fq * cfr;
-        fz += fqz;
-        fzr += fqz * r;
-        fr += fqr;
-        frr += fqr * r;
-        fx += fqx;
-        fxr += fqx * r;
+        qp_real fqx = fq * cx, fqz = fq * czz;
+        sx += fqx;
+        sz_ += fqz;
+        sxr += fqx * r;
+        szr += fqz * r;
         mp += fq * rot->chord_m[i] * co.cm;
         if (rec) {
-            if (ms) s_ind += fqz * lam_ms[i];
             s_po += fq * co.cd * cph * r;
             c->phi_sum[i] += phi * weight;
-            if (ms) c->dct_r[i] += kw * fqz * c->inv_dr[i]; /* only Mangler-Squire's fit reads it */
-            if (c->grid_blade) record_section(c, k, i, lam0 + lam1 * r + (ms ? lam_ms[i] : QP_C(0.0)), ut, up, alpha, u, u2, &co, cfz);
+            if (ms) { /* only Mangler-Squire reads the thrust distribution */
+                s_ind += fqz * lam_ms[i];
+                c->dct_r[i] += kwcb * fqz * c->inv_dr[i];
+            }
+            if (c->grid_blade)
+                record_section(c, k, i, lam0 + lam1 * r + (ms ? lam_ms[i] : QP_C(0.0)), ut, up, alpha, u, u2, &co, cb * czz);
         }
     }
+    qp_real fz = cb * sz_, fzr = cb * szr;
+    qp_real fx = czcb * sx - sbsz * sz_, fxr = czcb * sxr - sbsz * szr;
+    qp_real fr = -szcb * sx - sbcz * sz_, frr = -szcb * sxr - sbcz * szr;
     if (err != QP_OK) c->st = err;
     else if (rec && !QP_IS_ERROR(c->st)) c->st |= warn;
     if (rec) {
@@ -128,7 +132,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         c->cq += kw * fxr;
         c->cmx += kw * fzr * sp;
         c->cmy += kw * fzr * cp;
-        c->cpi_ind += kw * (s_ind + lam0 * fz + lam1 * fzr); /* sum fq C_Fz lam */
+        c->cpi_ind += kw * (cb * s_ind + lam0 * fz + lam1 * fzr); /* sum fq C_Fz lam */
         c->cpo += kw * s_po;
     }
     bi->fz = fz * R;
