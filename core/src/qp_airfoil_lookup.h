@@ -120,13 +120,12 @@ static inline bool qp_airfoil_axis_locate(const float *ax, unsigned n, qp_real x
     return false;
 }
 
-/* Bilinear blend of an XFOIL table (no Mach axis): alpha cell ia with weight fa, Reynolds
- * column ir with weight wr. */
-static inline void qp_airfoil_blend_xfoil(const qp_airfoil_table *t, unsigned ia, qp_real fa, qp_real step_rad,
-                                          unsigned ir, qp_real wr, qp_coeffs *out)
+/* Bilinear blend of an XFOIL table (no Mach axis): alpha weight fa in the cells at b0 (Reynolds
+ * weight 1 - w1) and b1 (w1). */
+static inline void qp_airfoil_blend_cells(const qp_airfoil_table *t, size_t b0, size_t b1, qp_real fa, qp_real w1,
+                                          qp_real step_rad, qp_coeffs *out)
 {
-    size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + ia, b1 = t->n_re > 1 ? b0 + QP_TABLE_N_ALPHA : b0;
-    qp_real w1 = t->n_re > 1 ? wr : QP_C(0.0), w0 = QP_C(1.0) - w1;
+    qp_real w0 = QP_C(1.0) - w1;
     qp_real l0 = w0 * (qp_real)t->cl[b0] + w1 * (qp_real)t->cl[b1];
     qp_real l1 = w0 * (qp_real)t->cl[b0 + 1] + w1 * (qp_real)t->cl[b1 + 1];
     qp_real d0 = w0 * (qp_real)t->cd[b0] + w1 * (qp_real)t->cd[b1];
@@ -137,6 +136,14 @@ static inline void qp_airfoil_blend_xfoil(const qp_airfoil_table *t, unsigned ia
     out->cd = d0 + fa * (d1 - d0);
     out->cm = m0 + fa * (m1 - m0);
     out->dcl_dalpha = (l1 - l0) / step_rad;
+}
+
+/* The same from the alpha cell ia and Reynolds column ir with weight wr (one column: n_re = 1). */
+static inline void qp_airfoil_blend_xfoil(const qp_airfoil_table *t, unsigned ia, qp_real fa, qp_real step_rad,
+                                          unsigned ir, qp_real wr, qp_coeffs *out)
+{
+    size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + ia, b1 = t->n_re > 1 ? b0 + QP_TABLE_N_ALPHA : b0;
+    qp_airfoil_blend_cells(t, b0, b1, fa, t->n_re > 1 ? wr : QP_C(0.0), step_rad, out);
 }
 
 /* Everything qp_airfoil_coeffs does, from any hint, with ln_re the caller's ln Re (the Reynolds
@@ -191,8 +198,9 @@ static inline qp_status qp_airfoil_lookup_plain(const qp_airfoil_table *t, qp_re
     qp_real s = (a_deg + in_deg) / (qp_real)QP_TABLE_STEP_IN_DEG;
     int i = (int)s;
     if (i > QP_TABLE_N_IN - 2) i = QP_TABLE_N_IN - 2;
-    qp_airfoil_blend_xfoil(t, QP_TABLE_N_OUT + (unsigned)i, qp_min(s - (qp_real)i, QP_C(1.0)),
-                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, ir, (ln_re - lo) / (hi - lo), out);
+    size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + QP_TABLE_N_OUT + (unsigned)i; /* n_re >= 2 */
+    qp_airfoil_blend_cells(t, b0, b0 + QP_TABLE_N_ALPHA, qp_min(s - (qp_real)i, QP_C(1.0)), (ln_re - lo) / (hi - lo),
+                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, out);
     return QP_OK;
 }
 

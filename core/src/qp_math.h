@@ -57,13 +57,16 @@ static inline qp_real qp_clamp(qp_real x, qp_real lo, qp_real hi)
  * tests/core/test_math_internal.c compares it with double-precision atan2. */
 #ifdef QP_REAL_DOUBLE
 #define qp_atan2_fast atan2
+#define qp_atan2_fast_finite atan2
 #else
-static inline float qp_atan2_fast(float y, float x)
+/* The same for finite arguments, without the checks (the forward blade element: its U_P, U_T
+ * are finite): equal to qp_atan2_fast wherever an argument is not zero; (+-0, +-0) gives +-0
+ * and a NaN argument NaN (the element's lookup then fails on it). */
+static inline float qp_atan2_fast_finite(float y, float x)
 {
     float ax = fabsf(x), ay = fabsf(y);
     float mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-    if (!(mx > 0.0f) || !(mx < HUGE_VALF) || mn != mn) return atan2f(y, x);
-    float t = mn / mx; /* [0, 1] */
+    float t = mn / (mx > 0.0f ? mx : 1.0f); /* [0, 1] */
     bool hi = t > 0.41421356f;
     float z = hi ? (t - 1.0f) / (t + 1.0f) : t, w = z * z;
     float a = z + z * w * (-3.3332757909e-01f + w * (1.9971922913e-01f + w * (-1.3824904593e-01f + w * 7.9040231906e-02f)));
@@ -71,6 +74,13 @@ static inline float qp_atan2_fast(float y, float x)
     if (ay > ax) a = 1.57079633f - a;
     if (x < 0.0f) a = 3.14159265f - a;
     return signbit(y) ? -a : a;
+}
+
+static inline float qp_atan2_fast(float y, float x)
+{
+    float ax = fabsf(x), ay = fabsf(y), mx = ax > ay ? ax : ay;
+    if (!(mx > 0.0f) || !(mx < HUGE_VALF) || y != y || x != x) return atan2f(y, x);
+    return qp_atan2_fast_finite(y, x);
 }
 #endif
 

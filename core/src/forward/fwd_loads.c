@@ -80,7 +80,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         qp_real up = upa + upb * r;
         if (ms) up += lam_ms[i];
         qp_real ut = ut0 + ut1 * r;
-        qp_real phi = qp_atan2_fast(up, ut);
+        qp_real phi = qp_atan2_fast_finite(up, ut);
         qp_real u2 = up * up + ut * ut, u = qp_sqrt(u2);
         qp_real alpha = theta_c + rot->twist_rad[i] - phi;
         qp_coeffs co;
@@ -101,7 +101,8 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
          * is zero, whatever they are) */
         qp_real iu = QP_C(1.0) / qp_max(u, QP_C(1e-30));
         qp_real sph = up * iu, cph = ut * iu;
-        qp_real cx = co.cl * sph + co.cd * cph, czz = (co.cl * cph - co.cd * sph) * c->ftip[i];
+        qp_real dc = co.cd * cph; /* profile drag's in-plane part: also the profile power's */
+        qp_real cx = co.cl * sph + dc, czz = (co.cl * cph - co.cd * sph) * c->ftip[i];
         qp_real fq = c->fq_per_u2[i] * u2; /* N per unit coefficient over the annulus / R */
         qp_real fqx = fq * cx, fqz = fq * czz;
         sx += fqx;
@@ -110,7 +111,7 @@ static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real bet
         szr += fqz * r;
         mp += fq * rot->chord_m[i] * co.cm;
         if (rec) {
-            s_po += fq * co.cd * cph * r;
+            s_po += fq * dc * r;
             c->phi_sum[i] += phi * weight;
             if (ms) { /* only Mangler-Squire reads the thrust distribution */
                 s_ind += fqz * lam_ms[i];
