@@ -37,6 +37,7 @@ INC_file_tests/core/test_math_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_hover_physics_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_airfoil_fast.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_inflow_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
+INC_file_tests/core/test_forward_element_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
 
 CORE_SRC    := $(wildcard core/src/*.c core/src/*/*.c)
 AIRFOIL_SRC := $(wildcard tables/generated/*.c)
