@@ -203,7 +203,11 @@ bench: $(BUILD)/tests/bench/bench_core
 	          $(BUILD)/tests/bench/bench_core --once $$mode 2>&1); \
 	    ir=$$(echo "$$out" | awk '/Collected/ {print $$NF}'); ev=$$(echo "$$out" | awk '/^evaluations/ {print " (" $$2 " annulus evaluations)"}'); \
 	    if [ "$$tgt" = "-" ]; then tg=""; else tg="  target <= $$tgt"; fi; \
-	    printf "  %-19s %12s instructions%s%s\n" $$mode $$ir "$$tg" "$$ev"; done; \
+	    printf "  %-19s %12s instructions%s%s\n" $$mode $$ir "$$tg" "$$ev"; \
+	    el=$$(echo "$$out" | awk '/^elements/ {print $$2 " " $$4}'); \
+	    if [ -n "$$el" ]; then set -- $$el; if [ "$$mode" = forward-trim-36x40 ]; then tg="  target <= 275"; else tg=""; fi; \
+	      printf "  %-19s %12s instructions per blade element and azimuth step (%s revolutions)%s\n" "" \
+	        $$(( $$ir / $$1 )) $$2 "$$tg"; fi; done; \
 	  echo "  (est-limit: cold workspaces and a stalled rotor, the step stops at its work budget;"; \
 	  echo "   onboard worst and mean step, stack, bound: make firmware-test)"; \
 	  echo "  (trim-warm: 83.5 N after a trim at 82.42 N, only the second counted; lookup1000: 1000 lookups)"; \

@@ -173,6 +173,7 @@ qp_status qp_airfoil_coeffs(const qp_airfoil_table *table, qp_real alpha_rad, qp
      * cover the Mach number, which the inline path does not read */
     if (!qp_finite(alpha_rad) || !qp_finite(reynolds) || !qp_finite(mach)) return QP_ERR_NONFINITE;
     if (reynolds < QP_C(0.0) || mach < QP_C(0.0)) return QP_ERR_RANGE;
+    /* no hint to start from: the general path directly (the same helpers as the inline one) */
     qp_airfoil_hint hint = {0};
-    return qp_airfoil_lookup(table, alpha_rad, reynolds, mach, options, &hint, out);
+    return qp_airfoil_coeffs_general(table, alpha_rad, reynolds, qp_airfoil_ln_re(reynolds), mach, options, &hint, out);
 }

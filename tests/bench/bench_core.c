@@ -94,19 +94,29 @@ static int setup_forward(int n_psi, int n_r, qp_forward_op *op)
     return 0;
 }
 
+/* revolutions of the last forward target: make bench divides the instructions by revolutions x
+ * azimuth steps x stations (the cost per blade element and azimuth step) */
+static unsigned fwd_last_revs;
+
 __attribute__((noinline)) void bench_target_revolution(qp_forward_op *op, qp_forward_ws *ws)
 {
     /* a warm periodic pass at fixed controls: the revolution integrations of one solve */
     qp_forward_result r;
     qp_diag d;
-    if (qp_forward_solve(&ch_rot, &ch_hub, op, ws, &r, &d) >= 0) sink += r.power_w;
+    if (qp_forward_solve(&ch_rot, &ch_hub, op, ws, &r, &d) >= 0) {
+        sink += r.power_w;
+        fwd_last_revs = r.revolutions;
+    }
 }
 
 __attribute__((noinline)) void bench_target_forward_trim(qp_forward_op *op, qp_forward_ws *ws)
 {
     qp_forward_result r;
     qp_diag d;
-    if (qp_forward_trim(&ch_rot, &ch_hub, op, QP_TRIM_THRUST, 354.0f, 0.03f, ws, &r, &d) >= 0) sink += r.power_w;
+    if (qp_forward_trim(&ch_rot, &ch_hub, op, QP_TRIM_THRUST, 354.0f, 0.03f, ws, &r, &d) >= 0) {
+        sink += r.power_w;
+        fwd_last_revs = r.trim_revolutions;
+    }
 }
 
 static vehicle_file veh;
@@ -294,6 +304,8 @@ int main(int argc, char **argv)
                 bench_warmup_trim(&ws);
                 bench_target_revolution(&op, &fws);
             }
+            fprintf(stderr, "elements %u revolutions %u\n", fwd_last_revs * (unsigned)op.n_azimuth * ch_rot.n,
+                    fwd_last_revs);
         }
         else if (!strcmp(argv[2], "trim-warm")) {
             bench_warmup_trim(&ws); /* previous trim at 82.42 N (not counted) */
