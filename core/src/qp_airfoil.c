@@ -54,40 +54,11 @@ qp_status qp_airfoil_validate(const qp_airfoil_table *table)
     return QP_OK;
 }
 
-/*
- * Kaplan's second-order rule for an elliptic cylinder of thickness ratio tau, as quoted by the
- * reference design: factor = mu + tau/(1+tau) * (mu (mu - 1) + (gamma+1)/4 (mu^2 - 1)^2),
- * mu = 1/sqrt(1 - M^2). It reduces to Prandtl-Glauert (mu) for tau = 0 and exceeds it for thick
- * sections, growing like M^4/beta^4; see README "Compressibility" for what was and was not checked.
- */
-qp_status qp_compressibility_factor(qp_compressibility model, qp_real mach,
-                                    qp_real thickness_ratio, qp_real *factor)
+qp_status qp_compressibility_factor(qp_compressibility model, qp_real mach, qp_real thickness_ratio,
+                                    qp_real *factor)
 {
     if (factor == NULL) return QP_ERR_NULL;
-    if (!qp_finite(mach) || !qp_finite(thickness_ratio)) return QP_ERR_NONFINITE;
-    if (mach < QP_C(0.0) || thickness_ratio < QP_C(0.0)) return QP_ERR_RANGE;
-    qp_status st = QP_OK;
-    if (model == QP_COMPRESS_NONE) {
-        *factor = QP_C(1.0);
-        return QP_OK;
-    }
-    if (model != QP_COMPRESS_PRANDTL_GLAUERT && model != QP_COMPRESS_KAPLAN) return QP_ERR_RANGE;
-    qp_real m = mach;
-    if (m > (qp_real)QP_MACH_CORRECTION_MAX) {
-        m = (qp_real)QP_MACH_CORRECTION_MAX;
-        st = QP_WARN_MACH_CLAMPED;
-    }
-    qp_real mu = QP_C(1.0) / qp_sqrt(QP_C(1.0) - m * m);
-    if (model == QP_COMPRESS_PRANDTL_GLAUERT) {
-        *factor = mu;
-    } else {
-        const qp_real gamma = QP_C(1.4);
-        qp_real tau = thickness_ratio;
-        qp_real m2 = mu * mu - QP_C(1.0);
-        *factor = mu + tau / (QP_C(1.0) + tau) *
-                           (mu * (mu - QP_C(1.0)) + (gamma + QP_C(1.0)) * QP_C(0.25) * m2 * m2);
-    }
-    return st;
+    return qp_airfoil_compress(model, mach, thickness_ratio, factor);
 }
 
 /* The general path: the checks, the wrap, C81 tables (Mach axis), compressibility. */
@@ -126,7 +97,7 @@ qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad
         qp_airfoil_blend_xfoil(t, ia, fa, step_rad, ir, wr, &c);
         if (options != NULL && options->compressibility != QP_COMPRESS_NONE) {
             qp_real k;
-            qp_status cs = qp_compressibility_factor(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
+            qp_status cs = qp_airfoil_compress(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
             if (QP_IS_ERROR(cs)) return cs;
             st |= cs;
             c.cl *= k;

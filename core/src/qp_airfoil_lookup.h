@@ -146,6 +146,42 @@ static inline void qp_airfoil_blend_xfoil(const qp_airfoil_table *t, unsigned ia
     qp_airfoil_blend_cells(t, b0, b1, fa, t->n_re > 1 ? wr : QP_C(0.0), step_rad, out);
 }
 
+/*
+ * Kaplan's second-order rule for an elliptic cylinder of thickness ratio tau, as quoted by the
+ * reference design: factor = mu + tau/(1+tau) * (mu (mu - 1) + (gamma+1)/4 (mu^2 - 1)^2),
+ * mu = 1/sqrt(1 - M^2). It reduces to Prandtl-Glauert (mu) for tau = 0 and exceeds it for thick
+ * sections, growing like M^4/beta^4; see README "Compressibility" for what was and was not checked.
+ * qp_compressibility_factor without its NULL check, inline in the lookup.
+ */
+static inline qp_status qp_airfoil_compress(qp_compressibility model, qp_real mach, qp_real thickness_ratio,
+                                            qp_real *factor)
+{
+    if (!qp_finite(mach) || !qp_finite(thickness_ratio)) return QP_ERR_NONFINITE;
+    if (mach < QP_C(0.0) || thickness_ratio < QP_C(0.0)) return QP_ERR_RANGE;
+    qp_status st = QP_OK;
+    if (model == QP_COMPRESS_NONE) {
+        *factor = QP_C(1.0);
+        return QP_OK;
+    }
+    if (model != QP_COMPRESS_PRANDTL_GLAUERT && model != QP_COMPRESS_KAPLAN) return QP_ERR_RANGE;
+    qp_real m = mach;
+    if (m > (qp_real)QP_MACH_CORRECTION_MAX) {
+        m = (qp_real)QP_MACH_CORRECTION_MAX;
+        st = QP_WARN_MACH_CLAMPED;
+    }
+    qp_real mu = QP_C(1.0) / qp_sqrt(QP_C(1.0) - m * m);
+    if (model == QP_COMPRESS_PRANDTL_GLAUERT) {
+        *factor = mu;
+    } else {
+        const qp_real gamma = QP_C(1.4);
+        qp_real tau = thickness_ratio;
+        qp_real m2 = mu * mu - QP_C(1.0);
+        *factor = mu + tau / (QP_C(1.0) + tau) *
+                           (mu * (mu - QP_C(1.0)) + (gamma + QP_C(1.0)) * QP_C(0.25) * m2 * m2);
+    }
+    return st;
+}
+
 /* Everything qp_airfoil_coeffs does, from any hint, with ln_re the caller's ln Re (the Reynolds
  * number itself is still checked: finite, not negative). qp_airfoil.c. */
 qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad, qp_real reynolds, qp_real ln_re,
@@ -153,19 +189,23 @@ qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad
                                     qp_coeffs *out);
 
 /* Whether lookups in table t with options can take qp_airfoil_lookup_plain: an XFOIL table
- * (no Mach axis, at least two Reynolds numbers) and no compressibility correction. Once per
- * solve and station. */
+ * (no Mach axis, at least two Reynolds numbers) and a correction that is a qp_compressibility.
+ * Once per solve and station. */
 static inline bool qp_airfoil_is_plain(const qp_airfoil_table *t, const qp_airfoil_options *options)
 {
-    return t->n_mach == 1 && t->n_re >= 2 && (options == NULL || options->compressibility == QP_COMPRESS_NONE);
+    return t->n_mach == 1 && t->n_re >= 2 &&
+           (options == NULL || options->compressibility == QP_COMPRESS_NONE ||
+            options->compressibility == QP_COMPRESS_PRANDTL_GLAUERT || options->compressibility == QP_COMPRESS_KAPLAN);
 }
 
 /*
  * The lookup for a table with qp_airfoil_is_plain true (t, out not NULL), a hint, and ln_re the
- * caller's ln Re. Inline: alpha within the fine +-25 deg part of the grid and ln_re strictly
- * inside the hinted Reynolds interval or one of its neighbours (no NaN passes); the rest through the general path, which
- * shares the helpers, so the result is the same either way and does not depend on the hint.
- * With ln_re = qp_airfoil_ln_re(reynolds) it equals qp_airfoil_coeffs bit for bit.
+ * caller's ln Re; what qp_airfoil_coeffs does, except that the Mach number is checked only where
+ * it is read (a compressibility correction). Inline: alpha within the fine +-25 deg part of the
+ * grid and ln_re strictly inside the hinted Reynolds interval or one of its neighbours (no NaN
+ * passes); the rest through the general path, which shares the helpers, so the result is the same
+ * either way and does not depend on the hint. With ln_re = qp_airfoil_ln_re(reynolds) it equals
+ * qp_airfoil_coeffs bit for bit.
  */
 static inline qp_status qp_airfoil_lookup_plain(const qp_airfoil_table *t, qp_real alpha_rad, qp_real reynolds,
                                                 qp_real ln_re, qp_real mach, const qp_airfoil_options *options,
@@ -199,9 +239,22 @@ static inline qp_status qp_airfoil_lookup_plain(const qp_airfoil_table *t, qp_re
     int i = (int)s;
     if (i > QP_TABLE_N_IN - 2) i = QP_TABLE_N_IN - 2;
     size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + QP_TABLE_N_OUT + (unsigned)i; /* n_re >= 2 */
+    qp_coeffs c;
     qp_airfoil_blend_cells(t, b0, b0 + QP_TABLE_N_ALPHA, qp_min(s - (qp_real)i, QP_C(1.0)), (ln_re - lo) / (hi - lo),
-                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, out);
-    return QP_OK;
+                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, &c);
+    if (options == NULL || options->compressibility == QP_COMPRESS_NONE) {
+        *out = c;
+        return QP_OK;
+    }
+    /* as the general path: its Mach checks are the factor's */
+    qp_real k;
+    qp_status st = qp_airfoil_compress(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
+    if (QP_IS_ERROR(st)) return st;
+    c.cl *= k;
+    c.cm *= k;
+    c.dcl_dalpha *= k;
+    *out = c;
+    return st;
 }
 
 /* qp_airfoil_coeffs (bit for bit) for any table and options, t and out not NULL, with a hint. */
