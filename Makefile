@@ -35,7 +35,7 @@ inc_test = $(or $(INC_file_$(1)),$(INC_test_$(word 2,$(subst /, ,$(1)))),$(INC_t
 # The one white-box exception: the private math header's own test.
 INC_file_tests/core/test_math_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_hover_physics_internal.c := $(INC_test_core) -Icore/src
-INC_file_tests/core/test_airfoil_fast.c := $(INC_test_core) -Icore/src
+INC_file_tests/core/test_airfoil_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_inflow_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
 INC_file_tests/core/test_forward_element_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
 
