@@ -69,6 +69,22 @@ qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad
     if (!qp_finite(alpha_rad) || !qp_finite(reynolds) || !qp_finite(mach)) return QP_ERR_NONFINITE;
     if (reynolds < QP_C(0.0) || mach < QP_C(0.0)) return QP_ERR_RANGE;
     qp_status st = QP_OK;
+    if (t->n_mach == 1 && t->n_re >= 2 && options != NULL &&
+        (options->compressibility == QP_COMPRESS_PRANDTL_GLAUERT || options->compressibility == QP_COMPRESS_KAPLAN)) {
+        /* a correction on an XFOIL table: the uncorrected lookup (inline when alpha and the hint
+         * allow), then the factor, as below */
+        qp_real k;
+        st = qp_airfoil_compress(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
+        if (QP_IS_ERROR(st)) return st;
+        qp_coeffs c;
+        qp_status s = qp_airfoil_lookup_plain(t, alpha_rad, reynolds, ln_re, mach, NULL, hint, &c);
+        if (QP_IS_ERROR(s)) return s;
+        c.cl *= k;
+        c.cm *= k;
+        c.dcl_dalpha *= k;
+        *out = c;
+        return st | s;
+    }
 
     /* Wrap to [-pi, pi): fmod-free so float and double builds behave alike. */
     qp_real a = alpha_rad;

@@ -29,10 +29,11 @@ static inline qp_real qp_airfoil_ln_re(qp_real reynolds)
  * builds: x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s), s = (m - 1) / (m + 1),
  * |s| <= 0.1716, by its series to s^7 (the next term, 2 s^9 / 9, is below 2.6e-8), ln 2 split
  * so that one rounding remains: within 1.1e-6 of double-precision log over [1, 1e9], as libm's
- * logf (0.96e-6; tests/core/test_airfoil_fast.c). A first version without the split (2e-6)
- * sent four of 75 trims at 45 m/s to the nested fallback, one to a stalled answer (docs/profile.md). It reads any bit pattern: NaN, infinite, zero, negative and
- * subnormal inputs give values below -87 or above 88, outside every Reynolds grid, so they
- * reach the general path's checks. Double builds: log.
+ * logf (0.96e-6; tests/core/test_airfoil_internal.c). A first version without the split (2e-6)
+ * sent four of 75 trims at 45 m/s to the nested fallback, one to a stalled answer
+ * (docs/profile.md). It reads any bit pattern: NaN, infinite, zero, negative and subnormal inputs
+ * give values below -87 or above 88, outside every Reynolds grid, so they reach the general
+ * path's checks. Double builds: log.
  */
 #ifdef QP_REAL_DOUBLE
 static inline qp_real qp_airfoil_ln_re_fast(qp_real x) { return qp_airfoil_ln_re(x); }
@@ -189,19 +190,17 @@ qp_status qp_airfoil_coeffs_general(const qp_airfoil_table *t, qp_real alpha_rad
                                     qp_coeffs *out);
 
 /* Whether lookups in table t with options can take qp_airfoil_lookup_plain: an XFOIL table
- * (no Mach axis, at least two Reynolds numbers) and a correction that is a qp_compressibility.
- * Once per solve and station. */
+ * (no Mach axis, at least two Reynolds numbers) and no compressibility correction. Once per
+ * solve and station. */
 static inline bool qp_airfoil_is_plain(const qp_airfoil_table *t, const qp_airfoil_options *options)
 {
-    return t->n_mach == 1 && t->n_re >= 2 &&
-           (options == NULL || options->compressibility == QP_COMPRESS_NONE ||
-            options->compressibility == QP_COMPRESS_PRANDTL_GLAUERT || options->compressibility == QP_COMPRESS_KAPLAN);
+    return t->n_mach == 1 && t->n_re >= 2 && (options == NULL || options->compressibility == QP_COMPRESS_NONE);
 }
 
 /*
  * The lookup for a table with qp_airfoil_is_plain true (t, out not NULL), a hint, and ln_re the
- * caller's ln Re; what qp_airfoil_coeffs does, except that the Mach number is checked only where
- * it is read (a compressibility correction). Inline: alpha within the fine +-25 deg part of the
+ * caller's ln Re; what qp_airfoil_coeffs does, except the Mach number's check (not read here: the
+ * general path makes it). Inline: alpha within the fine +-25 deg part of the
  * grid and ln_re strictly inside the hinted Reynolds interval or one of its neighbours (no NaN
  * passes); the rest through the general path, which shares the helpers, so the result is the same
  * either way and does not depend on the hint. With ln_re = qp_airfoil_ln_re(reynolds) it equals
@@ -239,22 +238,9 @@ static inline qp_status qp_airfoil_lookup_plain(const qp_airfoil_table *t, qp_re
     int i = (int)s;
     if (i > QP_TABLE_N_IN - 2) i = QP_TABLE_N_IN - 2;
     size_t b0 = (size_t)ir * QP_TABLE_N_ALPHA + QP_TABLE_N_OUT + (unsigned)i; /* n_re >= 2 */
-    qp_coeffs c;
     qp_airfoil_blend_cells(t, b0, b0 + QP_TABLE_N_ALPHA, qp_min(s - (qp_real)i, QP_C(1.0)), (ln_re - lo) / (hi - lo),
-                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, &c);
-    if (options == NULL || options->compressibility == QP_COMPRESS_NONE) {
-        *out = c;
-        return QP_OK;
-    }
-    /* as the general path: its Mach checks are the factor's */
-    qp_real k;
-    qp_status st = qp_airfoil_compress(options->compressibility, mach, (qp_real)t->thickness_ratio, &k);
-    if (QP_IS_ERROR(st)) return st;
-    c.cl *= k;
-    c.cm *= k;
-    c.dcl_dalpha *= k;
-    *out = c;
-    return st;
+                           (qp_real)QP_TABLE_STEP_IN_DEG * QP_DEG, out);
+    return QP_OK;
 }
 
 /* qp_airfoil_coeffs (bit for bit) for any table and options, t and out not NULL, with a hint. */

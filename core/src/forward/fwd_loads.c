@@ -41,6 +41,8 @@ static void record_section(fctx *c, unsigned k, unsigned i, qp_real lam, qp_real
  * of it (the inflow and U_P, U_T are linear in r for the linear inflow models), and the recorded
  * hub coefficients follow from the span integrals, since sigma_i / (2 q c_i) = Nb / (2 pi R q)
  * is the same at every station (qp_rotor_init's sigma): CT = Nb w / (2 pi R q) sum fq C_Fz, etc.
+ * Longer than a screen: the loop reads best whole, and pieces of it called from it would cost
+ * the registers its sums live in.
  */
 static void blade_loads(fctx *c, qp_real cp, qp_real sp, unsigned k, qp_real beta, qp_real dbeta, qp_real zeta,
                         qp_real dzeta, qp_real e_fl, blade_int *bi, bool rec, qp_real weight)
