@@ -8,6 +8,8 @@
 #include "fwd_internal.h"
 #include "fixtures.h"
 
+#define PI_ 3.14159265358979323846
+
 #ifdef QP_REAL_DOUBLE
 #define TOL 1e-11
 #else
@@ -317,8 +319,33 @@ static void test_revolution_equals_reference(void)
     CHECK(worst <= TOL);
 }
 
+/* The element's atan2 without special-case tests against double-precision atan2 (the bound of
+ * test_math_internal's qp_atan2_fast, 3e-7 rad): every octant, magnitudes 1e-30 to 1e30; and
+ * (+-0, +-0) gives +-0 (float builds) where the checked form would call atan2f. */
+static void test_atan2_finite(void)
+{
+    double worst = 0;
+    for (int k = 0; k < 20000; k++) {
+        double a = -PI_ + 2 * PI_ * (k + 0.37) / 20000;
+        for (int e = -30; e <= 30; e += 10) {
+            double m = pow(10.0, e);
+            qp_real y = (qp_real)(m * sin(a)), x = (qp_real)(m * cos(a));
+            double d = fabs((double)qp_atan2_fast_finite(y, x) - atan2((double)y, (double)x));
+            if (d > PI_) d = fabs(d - 2 * PI_); /* +-pi seam */
+            worst = fmax(worst, d);
+        }
+    }
+    printf("  atan2 without the tests: largest error %.2e rad\n", worst);
+    CHECK(worst < 3e-7);
+    CHECK(qp_atan2_fast_finite(QP_C(0.0), QP_C(0.0)) == QP_C(0.0));
+#ifndef QP_REAL_DOUBLE
+    CHECK(qp_atan2_fast_finite(QP_C(0.0), -QP_C(0.0)) == QP_C(0.0)); /* double builds: atan2, pi */
+#endif
+}
+
 int main(void)
 {
     QT_RUN(test_revolution_equals_reference);
+    QT_RUN(test_atan2_finite);
     return qt_done();
 }
