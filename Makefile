@@ -35,8 +35,10 @@ inc_test = $(or $(INC_file_$(1)),$(INC_test_$(word 2,$(subst /, ,$(1)))),$(INC_t
 # The one white-box exception: the private math header's own test.
 INC_file_tests/core/test_math_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_hover_physics_internal.c := $(INC_test_core) -Icore/src
+INC_file_tests/core/test_airfoil_internal.c := $(INC_test_core) -Icore/src
 INC_file_tests/core/test_inflow_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
 INC_file_tests/core/test_forward_far_wake_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
+INC_file_tests/core/test_forward_element_internal.c := $(INC_test_core) -Icore/src -Icore/src/forward
 
 CORE_SRC    := $(wildcard core/src/*.c core/src/*/*.c)
 AIRFOIL_SRC := $(wildcard tables/generated/*.c)
@@ -202,7 +204,11 @@ bench: $(BUILD)/tests/bench/bench_core
 	          $(BUILD)/tests/bench/bench_core --once $$mode 2>&1); \
 	    ir=$$(echo "$$out" | awk '/Collected/ {print $$NF}'); ev=$$(echo "$$out" | awk '/^evaluations/ {print " (" $$2 " annulus evaluations)"}'); \
 	    if [ "$$tgt" = "-" ]; then tg=""; else tg="  target <= $$tgt"; fi; \
-	    printf "  %-19s %12s instructions%s%s\n" $$mode $$ir "$$tg" "$$ev"; done; \
+	    printf "  %-19s %12s instructions%s%s\n" $$mode $$ir "$$tg" "$$ev"; \
+	    el=$$(echo "$$out" | awk '/^elements/ {print $$2 " " $$4}'); \
+	    if [ -n "$$el" ]; then set -- $$el; if [ "$$mode" = forward-trim-36x40 ]; then tg="  target <= 275"; else tg=""; fi; \
+	      printf "  %-19s %12s instructions per blade element and azimuth step (%s revolutions)%s\n" "" \
+	        $$(( $$ir / $$1 )) $$2 "$$tg"; fi; done; \
 	  echo "  (est-limit: cold workspaces and a stalled rotor, the step stops at its work budget;"; \
 	  echo "   onboard worst and mean step, stack, bound: make firmware-test)"; \
 	  echo "  (trim-warm: 83.5 N after a trim at 82.42 N, only the second counted; lookup1000: 1000 lookups)"; \
