@@ -352,7 +352,7 @@ firmware-test: $(FW_DIR)/qoptr-f405-test.elf $(BUILD)/qoptr
 # (tests/fuzz/, seeds in tests/fuzz/corpus/); fails on any crash, leak or property violation and
 # prints the executions per target. Runs from the repository root (the targets read host_sim/).
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := rotor vehicle spec mission replay c81 mavlink
+FUZZ_TARGETS := rotor vehicle spec mission replay c81 mavlink dataset fwdset caldata
 FUZZ_DIR     := build/fuzz
 FUZZ_CC      ?= clang
 FUZZ_FLAGS   := -std=c11 -g -O1 -fno-sanitize-recover=all -Icore/include -Icore/src -Itables/generated -Ihost_sim \
@@ -366,7 +366,7 @@ FUZZ_OBJ     := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SRC))
 $(FUZZ_DIR)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
-$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h $(FUZZ_OBJ)
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h tests/fuzz/fuzz_file.h $(FUZZ_OBJ)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer,address,undefined -o $@ $< $(FUZZ_OBJ) -lm
 fuzz-build: $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 # Each target: new inputs go to build/fuzz/corpus/NAME, the committed seeds are read only. No

@@ -1,5 +1,6 @@
 /* Calibration fit (damped Gauss-Newton, forward-difference Jacobian) and the test-stand CSV. */
 #include "calibrate.h"
+#include "ini.h"
 #include "cli.h"
 
 #include <math.h>
@@ -139,10 +140,15 @@ int cal_data_load(const char *path, double efficiency, cal_data *d, char *err, s
     char line[512];
     int ln = 0, kind = -1; /* 0 torque, 1 shaft power, 2 electrical power */
     int rc = 0;
-    while (fgets(line, sizeof line, fp)) {
+    int len;
+    while ((len = text_read_line(fp, line, sizeof line)) != TEXT_EOF) {
         ln++;
-        if (line[0] == '#' || line[0] == '\n' || line[0] == '\r') continue;
-        line[strcspn(line, "\r\n")] = 0;
+        if (len < 0) {
+            snprintf(err, errlen, "%s:%d: %s", path, ln, text_line_error(len));
+            rc = -1;
+            break;
+        }
+        if (line[0] == '#' || line[0] == '\0') continue;
         if (kind < 0) {
             if (!strcmp(line, "rpm,thrust_n,torque_nm")) kind = 0;
             else if (!strcmp(line, "rpm,thrust_n,power_w")) kind = 1;
@@ -188,6 +194,10 @@ int cal_data_load(const char *path, double efficiency, cal_data *d, char *err, s
     fclose(fp);
     if (rc == 0 && kind < 0) {
         snprintf(err, errlen, "%s: no header", path);
+        rc = -1;
+    }
+    if (rc == 0 && d->n == 0) {
+        snprintf(err, errlen, "%s: no data rows after the header", path);
         rc = -1;
     }
     return rc;

@@ -68,6 +68,29 @@ const char *num_parse_int(const char *s, long lo, long hi, long *v)
 }
 
 /* ---- files -------------------------------------------------------------------------------- */
+int text_read_line(FILE *f, char *buf, size_t cap)
+{
+    size_t n = 0;
+    bool nul = false;
+    int c = getc(f);
+    if (c == EOF) return TEXT_EOF;
+    for (; c != EOF && c != '\n'; c = getc(f)) {
+        nul |= c == '\0';
+        if (n + 1 < cap) buf[n] = (char)c;
+        n++;
+    }
+    if (n > 0 && n + 1 < cap && buf[n - 1] == '\r') n--;
+    if (nul) return TEXT_NUL;
+    if (n + 1 >= cap) return TEXT_LONG;
+    buf[n] = '\0';
+    return (int)n;
+}
+
+const char *text_line_error(int rc)
+{
+    return rc == TEXT_NUL ? "NUL byte: not a text file" : rc == TEXT_LONG ? "line too long" : "read error";
+}
+
 int ini_read_file(const char *path, char *buf, size_t cap, size_t *len, char *err, size_t errlen)
 {
     struct stat st;

@@ -13,6 +13,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -32,6 +33,17 @@ const char *num_parse_int(const char *s, long lo, long hi, long *v);
 /* Read a whole text file into buf (NUL-terminated). Directories, other non-regular files
  * (devices, pipes), unreadable files and files larger than cap - 1 bytes are reported as such. Returns 0, or -1 with "PATH: message" in err. */
 int ini_read_file(const char *path, char *buf, size_t cap, size_t *len, char *err, size_t errlen);
+
+/* The next line of a text file into buf (without its line end, NUL-terminated). Returns its
+ * length, or TEXT_EOF at the end, TEXT_NUL for a NUL byte in the line (not a text file: fgets
+ * would cut the line there and the rest would vanish), TEXT_LONG for a line of cap - 1
+ * characters or more (fgets would split it into two lines). */
+#define TEXT_EOF (-1)
+#define TEXT_NUL (-2)
+#define TEXT_LONG (-3)
+int text_read_line(FILE *f, char *buf, size_t cap);
+/* The message for a negative text_read_line result other than TEXT_EOF. */
+const char *text_line_error(int rc);
 
 typedef enum { INI_END = 0, INI_SECTION = 1, INI_KEY = 2, INI_LINE = 3, INI_ERROR = -1 } ini_event;
 

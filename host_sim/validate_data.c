@@ -1,6 +1,7 @@
 /* Validation dataset files: header keys, then the measured points (format: tests/validation/README.md). */
 #include "validate.h"
 #include "cli.h"
+#include "ini.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -92,8 +93,13 @@ static int load_kh_csv(const char *path, val_dataset *ds, char *err, size_t n)
     char line[512];
     int ln = 0;
     double vt = 960.0 * 3.14159265358979323846 / 30.0 * 0.762;
-    while (fgets(line, sizeof line, f)) {
+    int len;
+    while ((len = text_read_line(f, line, sizeof line)) != TEXT_EOF) {
         ln++;
+        if (len < 0) {
+            fclose(f);
+            return bad(err, n, path, ln, text_line_error(len), NULL);
+        }
         if (ln == 1) continue;
         if (!*trim(line)) continue;
         int b;
@@ -181,8 +187,13 @@ int val_load(const char *path, val_dataset *ds, char *err, size_t errlen)
     char line[2048], data_file[VAL_TEXT] = "";
     int ln = 0, rc = 0;
     bool points = false;
-    while (rc == 0 && fgets(line, sizeof line, f)) {
+    int len;
+    while (rc == 0 && (len = text_read_line(f, line, sizeof line)) != TEXT_EOF) {
         ln++;
+        if (len < 0) {
+            rc = bad(err, errlen, path, ln, text_line_error(len), NULL);
+            break;
+        }
         char *h = strchr(line, '#');
         if (h) *h = 0;
         char *s = trim(line);
@@ -225,5 +236,17 @@ int val_load(const char *path, val_dataset *ds, char *err, size_t errlen)
             if (!isfinite(ds->p[i].collective_deg))
                 return bad(err, errlen, path, ds->p[i].line, "collective = measured but no value for",
                            "collective_deg");
+    /* the geometry must be a rotor the core accepts, at every blade count the points use */
+    static qp_rotor rot;
+    for (int i = 0; i < ds->n_points; i++) {
+        const char *field;
+        if (val_rotor_field(ds, ds->p[i].blades, NULL, &rot, &field)) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "the core rejects this rotor with %d blades (radius_m, chord_m, root_cutout_r; "
+                     "qp_rotor_init names", ds->p[i].blades);
+            snprintf(err, errlen, "%s:%d: %s %s)", path, ds->p[i].line, msg, field);
+            return -1;
+        }
+    }
     return 0;
 }

@@ -1,6 +1,7 @@
 /* Forward-flight trim datasets (tests/validation/ *.fwdset files): measured collective and cyclics of a
  * model rotor at given CT, shaft angle and speed, against qp_forward_trim (QP_TRIM_WINDTUNNEL). */
 #include "validate_forward.h"
+#include "ini.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -55,10 +56,11 @@ int valf_load(const char *path, valf_dataset *ds, char *err, size_t errlen)
     char buf[VAL_TEXT * 9];
     int ln = 0, rc = 0;
     bool points = false;
-    while (fgets(buf, sizeof buf, f)) {
+    int len;
+    while ((len = text_read_line(f, buf, sizeof buf)) != TEXT_EOF) {
         ln++;
-        if (!strchr(buf, '\n') && !feof(f)) {
-            rc = fail(err, errlen, path, ln, "line too long", NULL);
+        if (len < 0) {
+            rc = fail(err, errlen, path, ln, text_line_error(len), NULL);
             break;
         }
         char *hash = strchr(buf, '#');

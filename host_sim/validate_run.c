@@ -10,6 +10,12 @@
 
 int val_rotor(const val_dataset *ds, int blades, const val_model *model, qp_rotor *rot)
 {
+    const char *field;
+    return val_rotor_field(ds, blades, model, rot, &field);
+}
+
+int val_rotor_field(const val_dataset *ds, int blades, const val_model *model, qp_rotor *rot, const char **field)
+{
     qp_rotor_def d;
     memset(&d, 0, sizeof d);
     d.n_blades = (uint8_t)blades;
@@ -37,8 +43,10 @@ int val_rotor(const val_dataset *ds, int blades, const val_model *model, qp_roto
     d.airfoil[0] = repl ? model->table : ds->table;
     d.n_stations = N_STATIONS;
     if (model) d.physics = model->physics;
-    qp_diag dg;
-    return qp_rotor_init(&d, rot, &dg) == QP_OK ? 0 : -1;
+    qp_diag dg = {0};
+    if (qp_rotor_init(&d, rot, &dg) == QP_OK) return 0;
+    *field = dg.field ? dg.field : "rotor";
+    return -1;
 }
 
 int val_op(const val_dataset *ds, const val_point *p, const qp_rotor *rot, qp_hover_op *op)

@@ -95,6 +95,16 @@ static void test_recovers_known_factors(void)
 }
 
 /* What calibrate refuses, and says why. */
+/* Writes n bytes of text to path (n 0: up to its NUL); false when the file cannot be written. */
+static bool write_file(const char *path, const char *text, size_t n)
+{
+    FILE *fo = fopen(path, "wb");
+    if (!fo) return false;
+    size_t k = n ? n : strlen(text);
+    bool ok = fwrite(text, 1, k, fo) == k;
+    return fclose(fo) == 0 && ok;
+}
+
 static void test_rejects(void)
 {
     cal_fit f;
@@ -126,27 +136,23 @@ static void test_rejects(void)
     CHECK(fit("build/cal_stall.csv", 0, "profile_drag_factor", "tip_speed", &f, err, sizeof err) == -1);
     CHECK(strstr(err, "unknown parameter 'tip_speed'") != NULL);
     /* malformed files name file and line */
-    fo = fopen("build/cal_bad.csv", "w");
-    CHECK(fo != NULL);
-    if (!fo) return;
-    fprintf(fo, "rpm,thrust_n,torque_nm\n1500,60,3.5\n1500,-100,5.5\n");
-    fclose(fo);
+    CHECK(write_file("build/cal_bad.csv", "rpm,thrust_n,torque_nm\n1500,60,3.5\n1500,-100,5.5\n", 0));
     CHECK(fit("build/cal_bad.csv", 0, "profile_drag_factor", NULL, &f, err, sizeof err) == -3);
     CHECK(strstr(err, "build/cal_bad.csv:3: thrust_n: expected a positive number") != NULL);
-    fo = fopen("build/cal_bad.csv", "w");
-    CHECK(fo != NULL);
-    if (!fo) return;
-    fprintf(fo, "rpm,thrust,torque\n1500,60,3.5\n");
-    fclose(fo);
+    CHECK(write_file("build/cal_bad.csv", "rpm,thrust,torque\n1500,60,3.5\n", 0));
     CHECK(fit("build/cal_bad.csv", 0, "profile_drag_factor", NULL, &f, err, sizeof err) == -3);
     CHECK(strstr(err, "build/cal_bad.csv:1: expected the header") != NULL);
-    fo = fopen("build/cal_bad.csv", "w");
-    CHECK(fo != NULL);
-    if (!fo) return;
-    fprintf(fo, "rpm,thrust_n,electrical_power_w\n1500,60,350\n");
-    fclose(fo);
+    CHECK(write_file("build/cal_bad.csv", "rpm,thrust_n,electrical_power_w\n1500,60,350\n", 0));
     CHECK(fit("build/cal_bad.csv", 0, "profile_drag_factor", NULL, &f, err, sizeof err) == -3);
     CHECK(strstr(err, "needs --efficiency") != NULL);
+    /* found by fuzz_caldata: a header alone was accepted as data, and a NUL byte cut a line short
+     * (here the header, whose cut-off rest was a data row) */
+    CHECK(write_file("build/cal_bad.csv", "rpm,thrust_n,torque_nm\n# no rows\n", 0));
+    CHECK(fit("build/cal_bad.csv", 0, "profile_drag_factor", NULL, &f, err, sizeof err) == -3);
+    CHECK(strstr(err, "build/cal_bad.csv: no data rows after the header") != NULL);
+    CHECK(write_file("build/cal_bad.csv", "rpm,thrust_n,power_w\0!1500,60,300\n1500,60,300\n", 47));
+    CHECK(fit("build/cal_bad.csv", 0, "profile_drag_factor", NULL, &f, err, sizeof err) == -3);
+    CHECK(strstr(err, "build/cal_bad.csv:1: NUL byte") != NULL);
 }
 
 /* The command writes a rotor file that carries the factors. */

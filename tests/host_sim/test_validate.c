@@ -116,6 +116,26 @@ static void test_dataset_errors(void)
     CHECK(strstr(err, "missing key source") != NULL);
     CHECK(load_text(HEAD "data_file = build/absent.csv\n", &ds, err, sizeof err) == 1); /* skipped, not an error */
     CHECK(strstr(err, "build/absent.csv: not present") != NULL);
+    /* found by fuzz_dataset: a geometry the core rejects (solidity far above 1) was accepted */
+    CHECK(load_text("name = t\nsource = s\ntranscription = x\nradius_m = 0.7\nchord_m = 1.0\nairfoil = naca0012\n"
+                    "collective = measured\n[points]\n2,160,6,0.002,0.00015\n",
+                    &ds, err, sizeof err) == -1);
+    CHECK(strstr(err, ":9: the core rejects this rotor with 2 blades") != NULL && strstr(err, "chord_m") != NULL);
+    /* a NUL byte or a line beyond the buffer is not text: named, not cut or split */
+    FILE *f = fopen("build/test_validate.dataset", "wb");
+    CHECK(f != NULL);
+    if (!f) return;
+    fwrite(HEAD "[points]\n2,160,6,0.002,0.00015\0,junk\n", 1, sizeof(HEAD "[points]\n2,160,6,0.002,0.00015\0,junk\n") - 1, f);
+    fclose(f);
+    CHECK(val_load("build/test_validate.dataset", &ds, err, sizeof err) == -1 && strstr(err, ":9: NUL byte") != NULL);
+    static char longline[3000];
+    memset(longline, ' ', sizeof longline - 1);
+    f = fopen("build/test_validate.dataset", "w");
+    CHECK(f != NULL);
+    if (!f) return;
+    fprintf(f, HEAD "# %s\n[points]\n2,160,6,0.002,0.00015\n", longline);
+    fclose(f);
+    CHECK(val_load("build/test_validate.dataset", &ds, err, sizeof err) == -1 && strstr(err, ":8: line too long") != NULL);
 }
 
 /* Every dataset of the suite loads, predicts and gives finite figures; printed for the log. */
