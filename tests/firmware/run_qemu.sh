@@ -126,12 +126,33 @@ echo "  issue 16: the largest slice did $(val worst_slice_fresh_evals "$out/clea
 # One hover slice by construction (docs/profile.md): N fresh evaluations; at most 64 replayed
 # evaluations (an annulus does at most 65), of which at most 8 outside Brent's iteration (the warm
 # start's 4, the bracket's 3, the final state); at most 18 replayed rotor solves (K + 65 / n, K = 12,
-# n = 10); one re-entry. Priced: a fresh evaluation, a non-Brent replay, a replayed solve and the
-# re-entry at the largest slice's cost per fresh evaluation; a replayed Brent iteration at most
-# one pass through qp_root_brent and annulus_eval (their code size / 2: Thumb instructions).
-rb=$(arm-none-eabi-nm -S "$elf" | awk '$4 == "qp_root_brent" || $4 == "annulus_eval" { print $2 }' | while read -r h; do printf "%d\n" "0x$h"; done | awk '{ s += $1 } END { print int(s / 2) }')
-awk -v w="$swi" -v n="$sn" -v rb="$rb" 'BEGIN { e = w / n; b = (n + 8 + 18 + 1) * e + 56 * rb;
-  printf "  issue 16: one slice of %d by construction at most %.0f instructions (%d fresh, 8 + 18 + 1 other items at %.0f, 56 Brent replays at %d): %.1f x the largest slice (target <= 2 x)\n", n, b, n, e, rb, b / w }'
+# n = 10); one re-entry. A fresh evaluation and the re-entry are priced at the largest slice's cost
+# per fresh evaluation; every replayed item by the longest path through the compiled code from the
+# evaluation (or solve) before it to its own, the replaying annulus_eval or trim_fn included
+# (tests/firmware/path_bound.py: loop-free segments, every instruction on the path counted).
+pb() { python3 "$(dirname "$0")/path_bound.py" "$elf" "$@"; }
+pv() { echo "$1" | awk -v k="$2" '{ for (i = 1; i < NF; i += 2) if ($i == k) print $(i + 1) }'; }
+te=$(arm-none-eabi-nm "$elf" | awk '$3 ~ /^trim_entry/ { print $3; exit }')
+if command -v python3 > /dev/null && pbr=$(pb qp_root_brent blx) && pev=$(pb annulus_eval annulus_residual) &&
+   psr=$(pb hv_solve_run annulus_eval annulus_residual qp_root_brent -memset -cosf -atan2f -sqrtf) &&
+   ptr=$(pb "$te" trim_fn qp_root_brent hv_solve 2> /dev/null) && pfn=$(pb trim_fn hv_solve) &&
+   b_e2v=$(pv "$pbr" e2v) && b_v2v=$(pv "$pbr" v2v) && b_v2r=$(pv "$pbr" v2r) && ev=$(pv "$pev" e2r) &&
+   sv=$(pv "$psr" v2v) && tv=$(pv "$ptr" v2v) && fr=$(pv "$pfn" e2r) && fv=$(pv "$pfn" e2v) &&
+   ! echo "$b_e2v $b_v2v $b_v2r $ev $sv $tv $fr $fv" | grep -qvE '^[0-9]+( [0-9]+){7}$'; then
+  echo "  issue 16: longest paths (instructions): Brent entry->evaluation $b_e2v, evaluation->evaluation $b_v2v, ->return $b_v2r; annulus_eval replaying $ev; hover solve evaluation->evaluation $sv (no libm call, memset: not the annulus's); trim evaluation->evaluation $tv; trim_fn replaying $fr, to hv_solve $fv"
+  sb=$(awk -v w="$swi" -v n="$sn" -v bev="$b_e2v" -v bvv="$b_v2v" -v bvr="$b_v2r" -v ev="$ev" -v sv="$sv" -v tv="$tv" -v fr="$fr" -v fv="$fv" 'BEGIN {
+    e = w / n; tb = tv > bvv ? tv : bvv
+    fresh = (n + 1) * e; ann = 8 * (sv + ev) + (sv + bev) + 56 * (bvv + ev)
+    trim = 18 * (tb + fr) + (tv + bev) + (bvr + tv) + (tb + fv)
+    b = fresh + ann + trim
+    printf "%.0f %.0f %.0f %.0f %.1f %.2f", b, fresh, ann, trim, e, b / w }')
+  set -- $sb
+  echo "  issue 16: one slice of $sn by construction at most $1 instructions = $2 (the $sn fresh evaluations and the re-entry at $5 each) + $3 (64 replayed evaluations: 8 at $((sv + ev)), 56 Brent iterations at $((b_v2v + ev)), Brent's entry $((sv + b_e2v))) + $4 (18 replayed rotor solves at $(( (tv > b_v2v ? tv : b_v2v) + fr )), the trim's Brent entry and exit, the step to the resumed solve): $6 x the largest slice (target <= 2 x)"
+  [ "$swi" -le "$1" ] && ok "largest slice within its bound by construction ($swi <= $1)" || bad "largest slice $swi instructions over its bound by construction $1"
+  awk -v r="$6" 'BEGIN { exit !(r <= 2) }' && ok "bound of one slice within 2 x the largest ($6 x)" || echo "  NOTE: bound of one slice $6 x the largest slice, over the 2 x target"
+else
+  bad "the bound of one slice: path analysis failed (tests/firmware/path_bound.py)"
+fi
 mm=$(val slice_mismatches "$out/clean.report")
 [ "${mm:-1}" -eq 0 ] && ok "sliced steps identical to the unsliced ones, field by field ($steps steps)" || bad "sliced steps differ from the unsliced: $mm"
 [ "$swi" -le 25000 ] && ok "largest slice within 25,000 instructions ($swi)" || echo "  NOTE: largest slice $swi instructions, over the 25,000 target"
