@@ -84,6 +84,8 @@ class Analysis:
                         continue
                     raise Fail(fname + ": indirect call at %x" % addr)
                 _, name, whole = target(ops)
+                if not whole:
+                    raise Fail(fname + ": a call into the middle of %s at %x" % (name, addr))
                 if name in events:
                     nodes.append((1, "event", []))
                     continue
@@ -104,6 +106,8 @@ class Analysis:
                 t, name, whole = target(ops)
                 cond = m.group(1) not in (None, "al")
                 if t not in index:  # a tail call
+                    if not whole:
+                        raise Fail(fname + ": a branch into the middle of %s at %x" % (name, addr))
                     if name in events:
                         raise Fail(fname + ": tail call to an event")
                     nodes.append((1 + self.callee_cost(name, stack), "ret", nxt if cond else []))
