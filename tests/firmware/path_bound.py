@@ -161,11 +161,8 @@ class Analysis:
                 cost, kind, succ = nodes[k]
                 if kind.startswith("unbounded"):
                     raise Fail(fname + ": a call at %x: %s" % (code[k][0], kind[10:]))
-                if kind == goal:
-                    memo[k] = cost
-                    return cost
                 onstack.add(k)
-                best = NEG
+                best = cost if kind == goal else NEG  # a conditional return may also fall through
                 for t in succ:
                     best = max(best, cost + longest(t))
                 onstack.discard(k)

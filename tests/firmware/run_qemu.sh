@@ -132,6 +132,15 @@ echo "  issue 16: the largest slice did $(val worst_slice_fresh_evals "$out/clea
 # (tests/firmware/path_bound.py: loop-free segments, every instruction on the path counted).
 pb() { python3 "$(dirname "$0")/path_bound.py" "$elf" "$@"; }
 pv() { echo "$1" | awk -v k="$2" '{ for (i = 1; i < NF; i += 2) if ($i == k) print $(i + 1) }'; }
+# the analysis on known code first: f's paths counted by hand, a loop without an event refused
+pt() { python3 "$(dirname "$0")/path_bound.py" "$out/path_bound_test.o" "$@" 2> /dev/null | tr '\n' ' '; }
+if arm-none-eabi-as -mcpu=cortex-m4 -mthumb "$(dirname "$0")/path_bound_test.s" -o "$out/path_bound_test.o" &&
+   [ "$(pt f ev)" = "e2v 4 e2r 5 v2v -1 v2r 6 " ] && [ "$(pt f)" = "e2v -1 e2r 11 v2v -1 v2r -1 " ] &&
+   [ "$(pt g)" = "e2v -1 e2r loop v2v -1 v2r -1 " ] && [ "$(pt h ev)" = "e2v 2 e2r -1 v2v 3 v2r 3 " ] &&
+   [ "$(pt h)" = "e2v -1 e2r loop v2v -1 v2r -1 " ]; then ok "path analysis on known code (tests/firmware/path_bound_test.s)"
+else bad "path analysis on known code (tests/firmware/path_bound_test.s)"; fi
+# The trim's entry has the guess's loop over the stations (the re-entry): only its segments between
+# solves are read, so its stderr (that loop's note) is dropped; a figure that is not a number fails.
 te=$(arm-none-eabi-nm "$elf" | awk '$3 ~ /^trim_entry/ { print $3; exit }')
 if command -v python3 > /dev/null && pbr=$(pb qp_root_brent blx) && pev=$(pb annulus_eval annulus_residual) &&
    psr=$(pb hv_solve_run annulus_eval annulus_residual qp_root_brent -memset -cosf -atan2f -sqrtf) &&
