@@ -8,10 +8,11 @@ instruction. An "event" is a call to one of the EVENT functions, or an indirect 
 when EVENT includes "blx". Any other call costs its callee's longest entry-to-return path,
 found the same way (recursively, the callee without events); a call to a BARRIER function
 ends no path and lets none through (the paths asked for do not call it: docs/profile.md says
-why for each use). A path counts every instruction on
-it, those skipped by a false IT condition included, so the figures bound the instructions
-executed. A loop that contains no event makes the bound fail (exit 1): no path length is then
-known by construction. Prints, in instructions (-1: no such path):
+why for each use). A path counts every instruction on it, those skipped by a false IT condition
+included, so the figures bound the instructions executed. A loop without an event on the paths
+of a figure prints "loop" for it (no length known by construction; run_qemu.sh fails on it);
+code it cannot follow (a jump table, a computed branch) exits 1. Prints, in instructions (-1: no
+such path):
 
   e2v  entry -> the first event (the call instruction included)
   e2r  entry -> return without an event
