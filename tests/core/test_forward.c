@@ -805,6 +805,22 @@ static void test_stall_beyond_maximum(void)
     }
 }
 
+/* A thrust trim to 82.42 N (it must converge) at the given inflow model and speed, then a
+ * periodic solve from a cold workspace at the trimmed controls; returns the cold solve's status. */
+static qp_status trim_then_cold_solve(const fx_rotor *rf, const qp_rotor *rot, const qp_hub *hub, qp_inflow_model m,
+                                      double speed_m_s, qp_forward_result *r, qp_forward_result *c)
+{
+    qp_diag d = {0};
+    qp_forward_op op = op_from(rf);
+    op.inflow = m;
+    op.speed_m_s = (qp_real)speed_m_s;
+    qp_forward_ws ws, cold;
+    CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
+    qp_status s = qp_forward_trim(rot, hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, r, &d);
+    CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+    return qp_forward_solve(rot, hub, &op, &cold, c, &d);
+}
+
 /* At low speed the wake skew X = tan(chi/2) is small and Pitt-Peters' moment harmonics weigh
  * fully ((1 - X^2) near 1): the coupled trim's lagged hub moments must be the moments its blade
  * loads give, each in its own place. A cold periodic solve at the trimmed controls, which iterates
@@ -814,22 +830,14 @@ static void test_pitt_peters_moments_low_speed(void)
     fx_rotor rf = fixture(fx_baseline_700);
     qp_rotor rot;
     qp_hub hub;
-    qp_diag d = {0};
     init_rotor(&rf, &rot, &hub);
     const double speeds[] = {1.0, 2.0, 4.0};
     for (int k = 0; k < 3; k++) {
-        qp_forward_op op = op_from(&rf);
-        op.inflow = QP_INFLOW_PITT_PETERS_MOMENTS;
-        op.speed_m_s = (qp_real)speeds[k];
-        qp_forward_ws ws, cold;
         qp_forward_result r, c;
-        CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
-        qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
-        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
+        qp_status s = trim_then_cold_solve(&rf, &rot, &hub, QP_INFLOW_PITT_PETERS_MOMENTS, speeds[k], &r, &c);
         /* the coupled Newton converges on its own (a wrong lagged moment makes it fail over to
          * the nested trim, which gets the right answer at several times the cost) */
         CHECK(r.trim_solves == 1);
-        s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
 #ifdef QP_REAL_DOUBLE
         /* below about 1.5 m/s double's tolerances are out of reach of the lagged tip loss
          * (docs/forward-flight.md): the best state, said to be unconverged */
@@ -848,15 +856,8 @@ static void test_pitt_peters_moments_low_speed(void)
      * (double's tighter tolerances once ran out of iterations at 0.5, 2 and 3 m/s) */
     const double slow[] = {0.5, 2.0, 3.0};
     for (int k = 0; k < 3; k++) {
-        qp_forward_op op = op_from(&rf);
-        op.inflow = QP_INFLOW_PITT_PETERS;
-        op.speed_m_s = (qp_real)slow[k];
-        qp_forward_ws ws, cold;
         qp_forward_result r, c;
-        CHECK(qp_forward_ws_reset(&ws) == QP_OK && qp_forward_ws_reset(&cold) == QP_OK);
-        qp_status s = qp_forward_trim(&rot, &hub, &op, QP_TRIM_THRUST, 82.42f, 0.0f, &ws, &r, &d);
-        CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
-        s = qp_forward_solve(&rot, &hub, &op, &cold, &c, &d);
+        qp_status s = trim_then_cold_solve(&rf, &rot, &hub, QP_INFLOW_PITT_PETERS, slow[k], &r, &c);
         printf("  static Pitt-Peters %.1f m/s: cold solve status %d, %u revolutions\n", slow[k], (int)s, (unsigned)c.revolutions);
         CHECK(!QP_IS_ERROR(s) && !(s & QP_WARN_NOT_CONVERGED));
         CHECK_REL(c.thrust_n, r.thrust_n, 1e-3);
